@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(copo_sdp LANGUAGES CXX VERSION 0.1.0)
+
+# Release by default: the simulator's speed targets are meaningless in Debug.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(COPO_NATIVE "Compile with -march=native (binaries then only run on this CPU kind)" OFF)
+option(COPO_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(COPO_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_package(spdlog REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_subdirectory(common)
+add_subdirectory(sim)
+
+if(COPO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests)
+endif()

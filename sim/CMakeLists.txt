@@ -1,0 +1,18 @@
+# The simulation core: no rendering, networking or learning in here.
+add_library(copo_sim STATIC
+  lane.cpp
+  road_network.cpp
+  roundabout.cpp
+  intersection.cpp
+  scene_catalog.cpp
+  scene_config.cpp
+  physics_world.cpp
+  lidar.cpp
+  scene.cpp
+  scene_observation.cpp
+  route_follower.cpp
+)
+target_include_directories(copo_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(copo_sim PUBLIC copo_common PRIVATE PkgConfig::BULLET)
+
+add_subdirectory(render)

@@ -1,0 +1,58 @@
+#pragma once
+// Per-agent dynamic state inside a scene's world state, and the public step types.
+#include <cstdint>
+#include <vector>
+
+#include "sim/lane.h"
+
+namespace copo::sim {
+
+using AgentId = int32_t;
+
+enum class Termination : uint8_t { kNone, kSuccess, kCrash, kOutOfRoad, kMaxStep };
+const char* termination_name(Termination t);
+
+struct Action {
+  float steering = 0.0f;  // [-1, 1], positive steers left; clipped by the scene
+  float throttle = 0.0f;  // [-1, 1], negative brakes
+};
+
+struct AgentAction {
+  AgentId id = -1;
+  Action action;
+};
+
+enum class AgentPhase : uint8_t { kAlive, kObstacle, kGone };
+
+struct AgentState {
+  AgentId id = -1;
+  int vehicle = -1;  // physics handle
+  AgentPhase phase = AgentPhase::kAlive;
+  Termination termination = Termination::kNone;
+  int dead_timer = 0;  // env steps left as a static obstacle
+
+  // Route: roads from the spawn road to the destination road; route_pos indexes it.
+  const std::vector<int>* route = nullptr;
+  int route_pos = 0;
+  // Where the vehicle's centre is: a lane of the current route road when on_route, else any
+  // lane of the network (road = -1 when off every lane).
+  int road = -1;
+  int lane = -1;
+  LaneCoord coord;
+  bool on_route = true;
+
+  double x = 0, y = 0, heading = 0, speed_kmh = 0, steering = 0;
+  double last_x = 0, last_y = 0, last_heading = 0;
+  float last_action[2] = {0.0f, 0.0f};
+  int age = 0;             // env steps since spawn
+  bool spawned_now = false;  // spawned in the current step: reward 0
+  bool crashed = false;      // a contact with another vehicle in this step's substeps
+  float reward = 0.0f;
+  double route_length = 0;  // sum of lane-0 lengths of the route's roads
+  double progress = 0;      // fraction of route_length covered
+
+  int current_route_road() const { return (*route)[route_pos]; }
+  bool alive() const { return phase == AgentPhase::kAlive; }
+};
+
+}  // namespace copo::sim

@@ -1,0 +1,7 @@
+# Pictures live outside the simulation core: this library only reads a scene's state.
+add_library(copo_render_lib STATIC top_down_renderer.cpp)
+target_include_directories(copo_render_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(copo_render_lib PUBLIC copo_sim PRIVATE PkgConfig::CAIRO)
+
+add_executable(copo_render copo_render_main.cpp)
+target_link_libraries(copo_render PRIVATE copo_render_lib copo_sim copo_common CLI11::CLI11)

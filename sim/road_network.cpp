@@ -1,0 +1,143 @@
+#include "sim/road_network.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <stdexcept>
+
+namespace copo::sim {
+
+int RoadNetwork::add_road(Road road) {
+  if (finalized_) throw std::logic_error("RoadNetwork::add_road after finalize");
+  road.id = static_cast<int>(roads_.size());
+  roads_.push_back(std::move(road));
+  return roads_.back().id;
+}
+
+void RoadNetwork::connect(int from, int to) {
+  roads_.at(from).next.push_back(to);
+  roads_.at(to).prev.push_back(from);
+}
+
+void RoadNetwork::finalize() {
+  const int n = num_roads();
+  for (const Road& r : roads_) {
+    if (r.spawn) spawn_roads_.push_back(r.id);
+    if (r.destination) destination_roads_.push_back(r.id);
+  }
+  // Spawn slots every 8 m along each spawn lane, over the road length minus 10 m.
+  for (int rid : spawn_roads_) {
+    const Road& r = roads_[rid];
+    for (int li = 0; li < static_cast<int>(r.lanes.size()); ++li) {
+      const double usable = r.lanes[li].length() - kSpawnMargin;
+      for (int j = 0;; ++j) {
+        const double s = 0.5 * kSlotSpacing + kSlotSpacing * j;
+        if (s + 0.5 * kSlotSpacing > usable + 1e-9) break;
+        slots_.push_back({rid, li, j, s});
+      }
+    }
+  }
+  // Breadth-first search from every road gives the fewest-roads route to every other.
+  routes_.assign(static_cast<size_t>(n) * n, {});
+  for (int src = 0; src < n; ++src) {
+    std::vector<int> parent(n, -1);
+    std::vector<char> seen(n, 0);
+    std::deque<int> queue{src};
+    seen[src] = 1;
+    while (!queue.empty()) {
+      const int u = queue.front();
+      queue.pop_front();
+      for (int v : roads_[u].next) {
+        if (!seen[v]) {
+          seen[v] = 1;
+          parent[v] = u;
+          queue.push_back(v);
+        }
+      }
+    }
+    for (int dst = 0; dst < n; ++dst) {
+      if (!seen[dst]) continue;
+      std::vector<int>& path = routes_[src * n + dst];
+      for (int v = dst; v != -1; v = parent[v]) path.push_back(v);
+      std::reverse(path.begin(), path.end());
+    }
+  }
+  finalized_ = true;
+}
+
+LaneRef RoadNetwork::locate_on_road(int road, Vec2 p) const {
+  const Road& r = roads_[road];
+  LaneRef best;
+  double best_abs_l = std::numeric_limits<double>::infinity();
+  for (int li = 0; li < static_cast<int>(r.lanes.size()); ++li) {
+    const LaneCoord c = r.lanes[li].local(p);
+    if (r.lanes[li].contains(c) && std::abs(c.l) < best_abs_l) {
+      best_abs_l = std::abs(c.l);
+      best = {road, li, c};
+    }
+  }
+  return best;
+}
+
+LaneRef RoadNetwork::locate(Vec2 p) const {
+  for (int rid = 0; rid < num_roads(); ++rid) {
+    LaneRef ref = locate_on_road(rid, p);
+    if (ref.valid()) return ref;
+  }
+  return {};
+}
+
+Bounds RoadNetwork::bounds() const {
+  Bounds b{1e300, 1e300, -1e300, -1e300};
+  for (const Road& r : roads_) {
+    for (const Lane& lane : r.lanes) {
+      const int samples = 16;
+      for (int i = 0; i <= samples; ++i) {
+        const double s = lane.length() * i / samples;
+        for (double l : {-0.5 * lane.width(), 0.5 * lane.width()}) {
+          const Vec2 p = lane.position(s, l);
+          b.min_x = std::min(b.min_x, p.x);
+          b.min_y = std::min(b.min_y, p.y);
+          b.max_x = std::max(b.max_x, p.x);
+          b.max_y = std::max(b.max_y, p.y);
+        }
+      }
+    }
+  }
+  return b;
+}
+
+std::vector<Lane> RoadPen::straight(double length) {
+  std::vector<Lane> lanes;
+  const Vec2 right = -unit_vector(heading_).left_normal();
+  for (int i = 0; i < num_lanes_; ++i) {
+    lanes.push_back(Lane::straight(pos_ + right * (i * width_), heading_, length, width_));
+  }
+  pos_ = lanes[0].end();
+  return lanes;
+}
+
+std::vector<Lane> RoadPen::arc(double radius, double sweep_deg, int turn) {
+  std::vector<Lane> lanes;
+  const Vec2 left = unit_vector(heading_).left_normal();
+  const Vec2 center = pos_ + left * (radius * turn);
+  const Vec2 d = pos_ - center;
+  const double phase = std::atan2(d.y, d.x);
+  const double sweep = sweep_deg * kDegToRad;
+  for (int i = 0; i < num_lanes_; ++i) {
+    lanes.push_back(Lane::arc(center, radius + turn * i * width_, phase, sweep, turn, width_));
+  }
+  pos_ = lanes[0].end();
+  heading_ = lanes[0].heading_at(lanes[0].length());
+  return lanes;
+}
+
+void set_lines(std::vector<Lane>& lanes, LineType left, LineType between, LineType right) {
+  for (size_t i = 0; i < lanes.size(); ++i) {
+    lanes[i].left_line = i == 0 ? left : between;
+    lanes[i].right_line = i + 1 == lanes.size() ? right : between;
+  }
+}
+
+}  // namespace copo::sim

@@ -1,0 +1,108 @@
+#pragma once
+// The immutable road network of a scene: directed roads made of parallel lanes (lane 0 is the
+// leftmost, next to the centre line), their connections, spawn slots and precomputed routes.
+// Built once per scene kind and shared read-only by every world state that uses it.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sim/lane.h"
+
+namespace copo::sim {
+
+struct Road {
+  int id = -1;
+  std::string name;
+  std::vector<Lane> lanes;  // all lanes of a road have the same length on straights
+  std::vector<int> next;    // lane i continues on lane i of each successor road
+  std::vector<int> prev;
+  bool spawn = false;        // inbound entry road: agents spawn here
+  bool destination = false;  // outbound exit road: agents may be sent here
+  bool sidewalk_right = false;  // a 3 m sidewalk beyond the right edge (drawn; it is off-road)
+  int arm = -1;                 // index of the arm an entry/exit road belongs to
+};
+
+struct SpawnSlot {
+  int road = -1;
+  int lane = -1;
+  int index = 0;  // j: slot centre at s = 4 + 8 j; j = 0 is the upstream end of the lane
+  double s = 0.0;
+};
+
+struct Bounds {
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+};
+
+struct LaneRef {
+  int road = -1;
+  int lane = -1;
+  LaneCoord coord;
+  bool valid() const { return road >= 0; }
+};
+
+class RoadNetwork {
+ public:
+  static constexpr double kSlotSpacing = 8.0;
+  static constexpr double kSlotWidth = 3.0;
+  static constexpr double kSpawnMargin = 10.0;  // usable spawn length = road length - 10 m
+  static constexpr double kSidewalkWidth = 3.0;
+
+  explicit RoadNetwork(std::string name) : name_(std::move(name)) {}
+
+  int add_road(Road road);
+  void connect(int from, int to);
+  // Computes spawn slots and all shortest routes. Must be called once, after the last road.
+  void finalize();
+
+  const std::string& name() const { return name_; }
+  const Road& road(int id) const { return roads_[id]; }
+  int num_roads() const { return static_cast<int>(roads_.size()); }
+  std::span<const Road> roads() const { return roads_; }
+  std::span<const int> spawn_roads() const { return spawn_roads_; }
+  std::span<const int> destination_roads() const { return destination_roads_; }
+  std::span<const SpawnSlot> spawn_slots() const { return slots_; }
+  int spawn_capacity() const { return static_cast<int>(slots_.size()); }
+
+  // Fewest-roads route from `from` to `to`, both included; empty when unreachable.
+  const std::vector<int>& route(int from, int to) const { return routes_[from * num_roads() + to]; }
+
+  // The lane of `road` that contains p (centre of the lane nearest first), or an invalid ref.
+  LaneRef locate_on_road(int road, Vec2 p) const;
+  // Any lane of the network that contains p, searching every road; invalid when off-road.
+  LaneRef locate(Vec2 p) const;
+
+  Bounds bounds() const;
+
+ private:
+  std::string name_;
+  std::vector<Road> roads_;
+  std::vector<int> spawn_roads_;
+  std::vector<int> destination_roads_;
+  std::vector<SpawnSlot> slots_;
+  std::vector<std::vector<int>> routes_;
+  bool finalized_ = false;
+};
+
+// Builds roads lane by lane from the pose of lane 0's centre line, as a pen that moves on.
+class RoadPen {
+ public:
+  RoadPen(Vec2 start, double heading, int num_lanes, double lane_width)
+      : pos_(start), heading_(heading), num_lanes_(num_lanes), width_(lane_width) {}
+  std::vector<Lane> straight(double length);
+  // turn = +1 left, -1 right; `radius` is lane 0's radius, `sweep_deg` the unsigned angle.
+  std::vector<Lane> arc(double radius, double sweep_deg, int turn);
+  Vec2 pos() const { return pos_; }
+  double heading() const { return heading_; }
+
+ private:
+  Vec2 pos_;
+  double heading_;
+  int num_lanes_;
+  double width_;
+};
+
+// Sets the line types of a road's lanes: `left` on lane 0's left, `between` between lanes,
+// `right` on the last lane's right.
+void set_lines(std::vector<Lane>& lanes, LineType left, LineType between, LineType right);
+
+}  // namespace copo::sim

@@ -1,0 +1,451 @@
+#include "sim/scene.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sim/geometry.h"
+
+namespace copo::sim {
+
+const char* termination_name(Termination t) {
+  switch (t) {
+    case Termination::kNone: return "none";
+    case Termination::kSuccess: return "success";
+    case Termination::kCrash: return "crash";
+    case Termination::kOutOfRoad: return "out_of_road";
+    case Termination::kMaxStep: return "max_step";
+  }
+  return "unknown";
+}
+
+Scene::Scene(const SceneConfig& config)
+    : config_(resolve_scene_config(config)),
+      network_(scene_spec(config_.scene).network),
+      lidar_(config_.lidar_rays, config_.lidar_range),
+      rng_(config_.seed) {
+  obs_dim_ = 9 + 10 + config_.lidar_rays;
+  for (const Road& r : network_->roads()) {
+    const Lane& lane0 = r.lanes[0];
+    const double n = static_cast<double>(r.lanes.size());
+    road_checkpoint_.push_back(lane0.position(lane0.length(), -(0.5 * n - 0.5) * lane0.width()));
+  }
+  const size_t capacity = 4 * static_cast<size_t>(network_->spawn_capacity()) + 16;
+  agents_.reserve(capacity);
+  obstacles_.reserve(capacity);
+  obstacle_of_agent_.reserve(capacity);
+  result_agent_index_.reserve(capacity);
+  result_.agents.reserve(capacity);
+  obs_buffer_.resize(capacity * obs_dim_);
+  id_to_index_.reserve(4096);
+  result_.obs_dim = obs_dim_;
+}
+
+Scene::~Scene() = default;
+
+void Scene::clear_world() {
+  agents_.clear();
+  id_to_index_.clear();
+  // A fresh Bullet world per episode: no solver caches or pair orderings survive a reset, so an
+  // episode depends only on its seed and actions.
+  physics_.reset();
+  physics_ = std::make_unique<PhysicsWorld>(VehicleParams{});
+  episode_step_ = 0;
+  next_id_ = 0;
+  result_.episode_done = false;
+}
+
+const StepResult& Scene::reset(uint64_t seed) { return reset(seed, {}); }
+
+const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawns) {
+  clear_world();
+  rng_.reseed(seed);
+  result_agent_index_.clear();
+  if (spawns.empty()) {
+    const auto slots = network_->spawn_slots();
+    std::vector<int> order(slots.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    for (int k = 0; k < config_.num_agents; ++k) {
+      const int j = k + static_cast<int>(rng_.uniform_int(order.size() - k));
+      std::swap(order[k], order[j]);
+      const SpawnSlot& slot = slots[order[k]];
+      const double ds = rng_.uniform(-1.0, 1.0);
+      const double dl = rng_.uniform(-0.25, 0.25);
+      spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1);
+    }
+  } else {
+    for (const ManualSpawn& m : spawns) {
+      if (m.road < 0 || m.road >= network_->num_roads())
+        throw std::invalid_argument("ManualSpawn.road " + std::to_string(m.road) + " does not exist");
+      if (m.lane < 0 || m.lane >= static_cast<int>(network_->road(m.road).lanes.size()))
+        throw std::invalid_argument("ManualSpawn.lane " + std::to_string(m.lane) + " does not exist");
+      spawn(m.road, m.lane, m.s, m.l, m.heading_offset, m.speed, m.destination);
+    }
+  }
+  for (size_t i = 0; i < agents_.size(); ++i) result_agent_index_.push_back(static_cast<int>(i));
+  finish_result();
+  return result_;
+}
+
+AgentState& Scene::spawn(int road, int lane, double s, double l, double heading_offset,
+                         double speed, int destination) {
+  const RoadNetwork& net = *network_;
+  const Lane& ln = net.road(road).lanes[lane];
+  const Vec2 p = ln.position(s, l);
+  const double h = ln.heading_at(s) + heading_offset;
+  if (destination < 0) {
+    const auto dests = net.destination_roads();
+    destination = dests[rng_.uniform_int(dests.size())];
+  }
+  const std::vector<int>& route = net.route(road, destination);
+  if (route.empty())
+    throw std::invalid_argument("no route from road " + net.road(road).name + " to road " +
+                                net.road(destination).name);
+  AgentState a;
+  a.id = next_id_++;
+  a.vehicle = physics_->add_vehicle(p.x, p.y, h, speed);
+  a.route = &route;
+  a.road = road;
+  a.lane = lane;
+  a.coord = {s, l};
+  a.x = a.last_x = p.x;
+  a.y = a.last_y = p.y;
+  a.heading = a.last_heading = h;
+  a.speed_kmh = speed * 3.6;
+  a.spawned_now = true;
+  for (int r : route) a.route_length += net.road(r).lanes[0].length();
+  agents_.push_back(a);
+  id_to_index_.push_back(static_cast<int>(agents_.size()) - 1);
+  return agents_.back();
+}
+
+namespace {
+
+VehicleControl control_for(const Action& act, double speed_kmh, const VehicleParams& p) {
+  VehicleControl c;
+  c.steering_rad = act.steering * p.max_steer_deg * kDegToRad;
+  if (act.throttle >= 0.0f) {
+    c.engine_force = speed_kmh < p.max_speed_kmh ? p.engine_force * act.throttle : 0.0;
+    c.brake = p.idle_brake;
+  } else if (p.allow_reverse) {
+    c.engine_force = p.engine_force * act.throttle;
+    c.brake = 0.0;
+  } else {
+    c.engine_force = 0.0;
+    c.brake = p.brake_force * -act.throttle;
+  }
+  return c;
+}
+
+Action clipped(Action a) {
+  // NaN actions become 0 rather than poisoning the physics.
+  auto clip = [](float v) { return std::isfinite(v) ? std::clamp(v, -1.0f, 1.0f) : 0.0f; };
+  return {clip(a.steering), clip(a.throttle)};
+}
+
+}  // namespace
+
+void Scene::apply_actions(std::span<const AgentAction> actions) {
+  pending_.assign(agents_.size(), Action{});
+  for (const AgentAction& aa : actions) {
+    if (aa.id < 0 || aa.id >= next_id_)
+      throw std::invalid_argument("action for agent id " + std::to_string(aa.id) +
+                                  ", which was never spawned in this episode");
+    const int idx = id_to_index_[aa.id];
+    if (idx < 0 || !agents_[idx].alive()) continue;
+    pending_[idx] = aa.action;
+  }
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    AgentState& a = agents_[i];
+    if (!a.alive()) continue;
+    const Action act = clipped(pending_[i]);
+    a.last_action[0] = act.steering;
+    a.last_action[1] = act.throttle;
+    physics_->set_control(a.vehicle, control_for(act, a.speed_kmh, physics_->params()));
+  }
+}
+
+void Scene::step_physics_only(std::span<const AgentAction> actions) {
+  apply_actions(actions);
+  for (int k = 0; k < config_.substeps; ++k) physics_->substep(config_.physics_dt);
+  for (AgentState& a : agents_) {
+    if (!a.alive()) continue;
+    a.speed_kmh = physics_->state(a.vehicle).speed * 3.6;
+  }
+}
+
+const StepResult& Scene::step(std::span<const AgentAction> actions) {
+  if (result_.episode_done) throw std::logic_error("Scene::step after the episode ended; call reset()");
+  if (!physics_) throw std::logic_error("Scene::step before reset()");
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  apply_actions(actions);
+  result_agent_index_.clear();
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    AgentState& a = agents_[i];
+    a.spawned_now = false;
+    if (!a.alive()) continue;
+    a.crashed = false;
+    a.last_x = a.x;
+    a.last_y = a.y;
+    a.last_heading = a.heading;
+    result_agent_index_.push_back(static_cast<int>(i));
+  }
+  std::fill(vehicle_to_agent_.begin(), vehicle_to_agent_.end(), -1);
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    const int v = agents_[i].vehicle;
+    if (v >= static_cast<int>(vehicle_to_agent_.size())) vehicle_to_agent_.resize(v + 1, -1);
+    vehicle_to_agent_[v] = static_cast<int>(i);
+  }
+  const auto t_physics = Clock::now();
+  for (int k = 0; k < config_.substeps; ++k) {
+    physics_->substep(config_.physics_dt);
+    for (auto [h0, h1] : physics_->contacts()) {
+      for (int h : {h0, h1}) {
+        if (h < 0 || h >= static_cast<int>(vehicle_to_agent_.size())) continue;
+        const int idx = vehicle_to_agent_[h];
+        if (idx >= 0 && agents_[idx].alive()) agents_[idx].crashed = true;
+      }
+    }
+  }
+  timings_.physics_s += std::chrono::duration<double>(Clock::now() - t_physics).count();
+  const bool truncate = episode_step_ + 1 >= 5 * config_.horizon;
+  for (AgentState& a : agents_) {
+    if (!a.alive()) continue;
+    const VehicleState s = physics_->state(a.vehicle);
+    a.x = s.x;
+    a.y = s.y;
+    a.heading = s.heading;
+    a.speed_kmh = s.speed * 3.6;
+    a.steering = s.steering;
+    ++a.age;
+    update_localization(a);
+    compute_reward_and_termination(a);
+    if (truncate && a.termination == Termination::kNone) a.termination = Termination::kMaxStep;
+  }
+  // Obstacles that have waited their delay_done steps leave the world.
+  for (AgentState& a : agents_) {
+    if (a.phase == AgentPhase::kObstacle && --a.dead_timer <= 0) {
+      physics_->remove_vehicle(a.vehicle);
+      a.phase = AgentPhase::kGone;
+    }
+  }
+  // Agents that ended in this step: crashed and out-of-road ones stay as static obstacles.
+  for (AgentState& a : agents_) {
+    if (!a.alive() || a.termination == Termination::kNone) continue;
+    const bool stays = (a.termination == Termination::kCrash ||
+                        a.termination == Termination::kOutOfRoad) &&
+                       config_.delay_done > 0;
+    if (stays) {
+      physics_->freeze_vehicle(a.vehicle);
+      a.phase = AgentPhase::kObstacle;
+      a.dead_timer = config_.delay_done;
+    } else {
+      physics_->remove_vehicle(a.vehicle);
+      a.phase = AgentPhase::kGone;
+    }
+  }
+  ++episode_step_;
+  if (config_.respawn && episode_step_ < config_.horizon) respawn();
+  finish_result();
+  // Drop agents that left the world; their ids stay unused.
+  size_t w = 0;
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    if (agents_[i].phase == AgentPhase::kGone) {
+      id_to_index_[agents_[i].id] = -1;
+      continue;
+    }
+    if (w != i) agents_[w] = agents_[i];
+    id_to_index_[agents_[w].id] = static_cast<int>(w);
+    ++w;
+  }
+  agents_.resize(w);
+  timings_.step_s += std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result_;
+}
+
+void Scene::update_localization(AgentState& a) {
+  const RoadNetwork& net = *network_;
+  const Vec2 p{a.x, a.y};
+  const std::vector<int>& route = *a.route;
+  LaneRef ref = net.locate_on_road(route[a.route_pos], p);
+  if (!ref.valid() && a.route_pos + 1 < static_cast<int>(route.size())) {
+    const LaneRef next = net.locate_on_road(route[a.route_pos + 1], p);
+    if (next.valid()) {
+      ++a.route_pos;
+      ref = next;
+    }
+  }
+  a.on_route = ref.valid();
+  if (!ref.valid()) ref = net.locate(p);
+  a.road = ref.road;
+  a.lane = ref.lane;
+  a.coord = ref.coord;
+}
+
+bool Scene::touches_continuous_line(const AgentState& a) const {
+  const Lane& lane = network_->road(a.road).lanes[a.lane];
+  const bool left = is_continuous(lane.left_line), right = is_continuous(lane.right_line);
+  if (!left && !right) return false;
+  const VehicleParams& p = physics_->params();
+  const Vec2 u = unit_vector(a.heading), n = u.left_normal();
+  const Vec2 c{a.x, a.y};
+  const double hl = 0.5 * p.chassis_length, hw = 0.5 * p.chassis_width;
+  const double half = 0.5 * lane.width();
+  for (double su : {-hl, hl}) {
+    for (double sn : {-hw, hw}) {
+      const LaneCoord lc = lane.local(c + u * su + n * sn);
+      // A corner beyond either end of the lane is over the next or previous lane, whose lines
+      // may differ (the yellow line of an arm stops at the junction box).
+      if (lc.s < 0.0 || lc.s > lane.length()) continue;
+      if ((left && lc.l > half) || (right && lc.l < -half)) return true;
+    }
+  }
+  return false;
+}
+
+void Scene::compute_reward_and_termination(AgentState& a) {
+  const RoadNetwork& net = *network_;
+  const std::vector<int>& route = *a.route;
+  const Vec2 p{a.x, a.y}, last{a.last_x, a.last_y};
+  Termination t = Termination::kNone;
+  const bool at_destination = a.on_route && a.route_pos + 1 == static_cast<int>(route.size());
+  if (at_destination && a.coord.s >= net.road(a.road).lanes[a.lane].length() - 5.0) {
+    t = Termination::kSuccess;
+  } else if (a.road < 0 || touches_continuous_line(a)) {
+    t = Termination::kOutOfRoad;
+  } else if (a.crashed) {
+    t = Termination::kCrash;
+  } else if (a.age >= config_.max_agent_steps) {
+    t = Termination::kMaxStep;
+  }
+  a.termination = t;
+  // Reference lane: the current lane if it is on the route's current road, else lane 0 of it.
+  const Road& road = net.road(a.current_route_road());
+  const Lane& ref = a.on_route ? road.lanes[a.lane] : road.lanes[0];
+  const double s_now = ref.local(p).s, s_last = ref.local(last).s;
+  const RewardConfig& rc = config_.reward;
+  switch (t) {
+    case Termination::kSuccess: a.reward = static_cast<float>(rc.success_reward); break;
+    case Termination::kCrash: a.reward = static_cast<float>(-rc.crash_penalty); break;
+    case Termination::kOutOfRoad: a.reward = static_cast<float>(-rc.out_of_road_penalty); break;
+    default:
+      a.reward = static_cast<float>(rc.progress_weight * (s_now - s_last) +
+                                    rc.speed_weight * a.speed_kmh / physics_->params().max_speed_kmh);
+  }
+  double done_length = 0.0;
+  for (int k = 0; k < a.route_pos; ++k) done_length += net.road(route[k]).lanes[0].length();
+  const double frac = std::clamp(s_now / ref.length(), 0.0, 1.0);
+  a.progress = std::clamp((done_length + frac * road.lanes[0].length()) / a.route_length, 0.0, 1.0);
+  if (t == Termination::kSuccess) a.progress = 1.0;
+}
+
+bool Scene::slot_free(const SpawnSlot& slot) const {
+  const Lane& lane = network_->road(slot.road).lanes[slot.lane];
+  const Vec2 c = lane.position(slot.s);
+  const Obstacle box = Obstacle::box(c.x, c.y, lane.heading_at(slot.s), RoadNetwork::kSlotSpacing,
+                                     RoadNetwork::kSlotWidth);
+  const VehicleParams& p = physics_->params();
+  for (const AgentState& a : agents_) {
+    if (a.phase == AgentPhase::kGone) continue;
+    if (boxes_overlap(box, Obstacle::box(a.x, a.y, a.heading, p.chassis_length, p.chassis_width)))
+      return false;
+  }
+  return true;
+}
+
+void Scene::respawn() {
+  for (const SpawnSlot& slot : network_->spawn_slots()) {
+    if (slot.index != 0 || !slot_free(slot)) continue;
+    const double ds = rng_.uniform(-1.0, 1.0);
+    const double dl = rng_.uniform(-0.25, 0.25);
+    spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1);
+    result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
+  }
+}
+
+void Scene::build_obstacles() {
+  obstacles_.clear();
+  obstacle_of_agent_.assign(agents_.size(), -1);
+  const VehicleParams& p = physics_->params();
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    const AgentState& a = agents_[i];
+    if (a.phase == AgentPhase::kGone) continue;
+    obstacle_of_agent_[i] = static_cast<int>(obstacles_.size());
+    obstacles_.push_back(Obstacle::box(a.x, a.y, a.heading, p.chassis_length, p.chassis_width));
+  }
+}
+
+void Scene::finish_result() {
+  build_obstacles();
+  const size_t n = result_agent_index_.size();
+  if (obs_buffer_.size() < n * obs_dim_) obs_buffer_.resize(2 * n * obs_dim_);
+  result_.agents.resize(n);
+  int alive = 0, obstacles = 0;
+  for (const AgentState& a : agents_) {
+    alive += a.alive() && a.termination == Termination::kNone;
+    obstacles += a.phase == AgentPhase::kObstacle;
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const AgentState& a = agents_[result_agent_index_[k]];
+    float* row = obs_buffer_.data() + k * obs_dim_;
+    write_observation(a, row, obstacle_of_agent_[result_agent_index_[k]]);
+    AgentStep& st = result_.agents[k];
+    st.id = a.id;
+    st.obs = row;
+    st.reward = a.spawned_now ? 0.0f : a.reward;
+    st.done = a.termination != Termination::kNone;
+    st.spawned = a.spawned_now;
+    st.info = {a.termination, a.x, a.y, a.heading, a.speed_kmh, a.progress, a.age, a.on_route};
+  }
+  result_.episode_step = episode_step_;
+  const int h = config_.horizon;
+  result_.episode_done = (episode_step_ >= h && alive == 0) || episode_step_ >= 5 * h ||
+                         (alive == 0 && obstacles == 0);
+}
+
+void Scene::alive_agents(std::vector<AgentId>& out) const {
+  out.clear();
+  for (const AgentState& a : agents_)
+    if (a.alive() && a.termination == Termination::kNone) out.push_back(a.id);
+}
+
+int Scene::num_alive() const {
+  int n = 0;
+  for (const AgentState& a : agents_) n += a.alive() && a.termination == Termination::kNone;
+  return n;
+}
+
+void Scene::agents_within(AgentId id, double radius, std::vector<AgentId>& out) const {
+  out.clear();
+  const AgentStep* self = nullptr;
+  for (const AgentStep& s : result_.agents)
+    if (s.id == id) self = &s;
+  if (!self) return;
+  const double r2 = radius * radius;
+  for (const AgentStep& s : result_.agents) {
+    if (s.id == id) continue;
+    const double dx = s.info.x - self->info.x, dy = s.info.y - self->info.y;
+    if (dx * dx + dy * dy <= r2) out.push_back(s.id);
+  }
+}
+
+const AgentState* Scene::agent(AgentId id) const {
+  if (id < 0 || id >= static_cast<int>(id_to_index_.size())) return nullptr;
+  const int idx = id_to_index_[id];
+  return idx < 0 ? nullptr : &agents_[idx];
+}
+
+void Scene::vehicles(std::vector<VehicleView>& out) const {
+  out.clear();
+  const VehicleParams& p = physics_->params();
+  for (const AgentState& a : agents_) {
+    if (a.phase == AgentPhase::kGone) continue;
+    out.push_back({a.id, a.x, a.y, a.heading, p.chassis_length, p.chassis_width, a.speed_kmh,
+                   a.phase == AgentPhase::kObstacle, a.termination});
+  }
+}
+
+}  // namespace copo::sim

@@ -1,0 +1,142 @@
+#pragma once
+// A scene = an immutable road network (shared) + this mutable world state: the Bullet world,
+// the agents and the counters. Multi-agent API: reset(seed), then step(actions by agent id).
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "common/random.h"
+#include "sim/agent_state.h"
+#include "sim/lidar.h"
+#include "sim/physics_world.h"
+#include "sim/scene_catalog.h"
+#include "sim/scene_config.h"
+
+namespace copo::sim {
+
+struct AgentInfo {
+  Termination termination = Termination::kNone;
+  double x = 0, y = 0, heading = 0, speed_kmh = 0;
+  double route_progress = 0;  // [0, 1] along the route
+  int age = 0;
+  bool on_route = true;
+};
+
+struct AgentStep {
+  AgentId id = -1;
+  const float* obs = nullptr;  // obs_dim values; valid until the next step() or reset()
+  float reward = 0.0f;
+  bool done = false;
+  bool spawned = false;  // this is the agent's first observation
+  AgentInfo info;
+};
+
+struct StepResult {
+  // Every agent that acted this step (done = true for those that ended) and every agent that
+  // spawned in it, in spawn order.
+  std::vector<AgentStep> agents;
+  int episode_step = 0;
+  bool episode_done = false;
+  int obs_dim = 0;
+};
+
+// Places an agent by hand (tests, pictures): lane position, heading offset from the lane,
+// initial speed, and a destination road (-1: drawn at random).
+struct ManualSpawn {
+  int road = -1;
+  int lane = 0;
+  double s = 4.0;
+  double l = 0.0;
+  double heading_offset = 0.0;
+  double speed = 0.0;  // m/s
+  int destination = -1;
+};
+
+struct VehicleView {
+  AgentId id;
+  double x, y, heading, length, width, speed_kmh;
+  bool obstacle;  // crashed or out of road, waiting for removal
+  Termination termination;
+};
+
+// Wall-clock seconds spent in step(), split by phase (for benchmarks).
+struct SceneTimings {
+  double physics_s = 0;  // Bullet substeps and contact scan
+  double step_s = 0;     // the whole step() call
+};
+
+class Scene {
+ public:
+  // Resolves and validates the config (throws ConfigError naming the field).
+  explicit Scene(const SceneConfig& config);
+  ~Scene();
+
+  const StepResult& reset(uint64_t seed);
+  // Reset with hand-placed agents instead of random spawns (respawn still follows config).
+  const StepResult& reset(uint64_t seed, std::span<const ManualSpawn> spawns);
+  // Actions for agents that are not listed default to zero; ids of agents that already ended
+  // are ignored; an id never spawned in this episode throws std::invalid_argument.
+  const StepResult& step(std::span<const AgentAction> actions);
+  // Benchmark hook: only the Bullet world (controls + substeps), no sensors, rewards, spawns.
+  void step_physics_only(std::span<const AgentAction> actions);
+
+  const StepResult& last() const { return result_; }
+  int obs_dim() const { return obs_dim_; }
+  const SceneConfig& config() const { return config_; }
+  const RoadNetwork& network() const { return *network_; }
+  int episode_step() const { return episode_step_; }
+  bool episode_done() const { return result_.episode_done; }
+
+  // Ids of agents that are alive now (they take actions in the next step).
+  void alive_agents(std::vector<AgentId>& out) const;
+  int num_alive() const;
+  // Other agents of the last result within `radius` metres of agent `id` (for neighbourhood
+  // rewards and mean-field critics).
+  void agents_within(AgentId id, double radius, std::vector<AgentId>& out) const;
+  // The live state of an agent that is still in the world (alive or obstacle), else nullptr.
+  const AgentState* agent(AgentId id) const;
+  // Every vehicle body in the world (for pictures).
+  void vehicles(std::vector<VehicleView>& out) const;
+  // Total agents spawned in this episode (ids are 0 .. spawned-1).
+  int agents_spawned() const { return next_id_; }
+  const SceneTimings& timings() const { return timings_; }
+  void reset_timings() { timings_ = {}; }
+
+ private:
+  void clear_world();
+  void apply_actions(std::span<const AgentAction> actions);
+  AgentState& spawn(int road, int lane, double s, double l, double heading_offset, double speed,
+                    int destination);
+  void update_localization(AgentState& a);
+  bool touches_continuous_line(const AgentState& a) const;
+  void compute_reward_and_termination(AgentState& a);
+  void respawn();
+  bool slot_free(const SpawnSlot& slot) const;
+  void build_obstacles();
+  // `self_obstacle`: the agent's own index in obstacles_ (skipped by its lidar), or -1.
+  void write_observation(const AgentState& a, float* out, int self_obstacle) const;
+  void finish_result();
+
+  SceneConfig config_;
+  std::shared_ptr<const RoadNetwork> network_;
+  std::unique_ptr<PhysicsWorld> physics_;
+  Lidar lidar_;
+  Rng rng_;
+  int obs_dim_ = 0;
+  int episode_step_ = 0;
+  AgentId next_id_ = 0;
+  std::vector<AgentState> agents_;  // in spawn order; alive and obstacle agents
+  std::vector<int> id_to_index_;    // agent id -> index in agents_, -1 when gone
+  std::vector<Obstacle> obstacles_;
+  std::vector<int> obstacle_of_agent_;  // index in agents_ -> index in obstacles_ (or -1)
+  std::vector<Vec2> road_checkpoint_;   // road centre at the end of each road
+  std::vector<float> obs_buffer_;
+  std::vector<int> result_agent_index_;
+  std::vector<Action> pending_;          // this step's action per index in agents_
+  std::vector<int> vehicle_to_agent_;    // physics handle -> index in agents_
+  StepResult result_;
+  SceneTimings timings_;
+};
+
+}  // namespace copo::sim

@@ -1,0 +1,99 @@
+#include "sim/scene_config.h"
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "common/config_error.h"
+#include "sim/scene_catalog.h"
+
+namespace copo::sim {
+namespace {
+
+void require(bool ok, const std::string& field, const std::string& message) {
+  if (!ok) throw ConfigError("scene." + field, message);
+}
+
+template <typename T>
+T parse_number(const std::string& key, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end)
+    throw ConfigError("scene." + key, "cannot parse '" + text + "' as a number");
+  return value;
+}
+
+}  // namespace
+
+SceneConfig resolve_scene_config(const SceneConfig& in) {
+  SceneConfig c = in;
+  const SceneSpec spec = scene_spec(c.scene);  // throws on an unknown name
+  if (c.num_agents == -1) c.num_agents = spec.default_agents;
+  if (c.lidar_range == -1) c.lidar_range = spec.lidar_range;
+  const int capacity = spec.network->spawn_capacity();
+  require(c.num_agents >= 1, "num_agents", "must be at least 1 (got " + std::to_string(c.num_agents) + ")");
+  require(c.num_agents <= capacity, "num_agents",
+          std::to_string(c.num_agents) + " exceeds the spawn capacity " + std::to_string(capacity) +
+              " of " + c.scene);
+  require(c.horizon >= 1, "horizon", "must be positive (got " + std::to_string(c.horizon) + ")");
+  require(c.max_agent_steps >= 1, "max_agent_steps",
+          "must be positive (got " + std::to_string(c.max_agent_steps) + ")");
+  require(c.delay_done >= 0, "delay_done",
+          "must be zero or positive (got " + std::to_string(c.delay_done) + ")");
+  require(std::isfinite(c.lidar_range) && c.lidar_range > 0 && c.lidar_range <= 500, "lidar_range",
+          "must be in (0, 500] metres (got " + std::to_string(c.lidar_range) + ")");
+  require(c.lidar_rays >= 1 && c.lidar_rays <= 512, "lidar_rays",
+          "must be in [1, 512] (got " + std::to_string(c.lidar_rays) + ")");
+  require(c.substeps >= 1 && c.substeps <= 100, "substeps", "must be in [1, 100]");
+  require(std::isfinite(c.physics_dt) && c.physics_dt > 0 && c.physics_dt <= 0.1, "physics_dt",
+          "must be in (0, 0.1] seconds");
+  const RewardConfig& r = c.reward;
+  for (auto [name, v] : {std::pair{"reward.progress_weight", r.progress_weight},
+                         {"reward.speed_weight", r.speed_weight},
+                         {"reward.success_reward", r.success_reward},
+                         {"reward.crash_penalty", r.crash_penalty},
+                         {"reward.out_of_road_penalty", r.out_of_road_penalty}}) {
+    require(std::isfinite(v), name, "must be a finite number");
+  }
+  return c;
+}
+
+void apply_scene_override(SceneConfig& c, const std::string& key_value) {
+  const auto eq = key_value.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("scene", "override '" + key_value + "' is not of the form key=value");
+  const std::string key = key_value.substr(0, eq);
+  const std::string val = key_value.substr(eq + 1);
+  auto as_int = [&](int& f) { f = parse_number<int>(key, val); };
+  auto as_double = [&](double& f) { f = parse_number<double>(key, val); };
+  const std::map<std::string, std::function<void()>> setters = {
+      {"scene", [&] { c.scene = val; }},
+      {"num_agents", [&] { as_int(c.num_agents); }},
+      {"horizon", [&] { as_int(c.horizon); }},
+      {"max_agent_steps", [&] { as_int(c.max_agent_steps); }},
+      {"delay_done", [&] { as_int(c.delay_done); }},
+      {"lidar_range", [&] { as_double(c.lidar_range); }},
+      {"lidar_rays", [&] { as_int(c.lidar_rays); }},
+      {"substeps", [&] { as_int(c.substeps); }},
+      {"physics_dt", [&] { as_double(c.physics_dt); }},
+      {"respawn",
+       [&] {
+         if (val != "true" && val != "false")
+           throw ConfigError("scene.respawn", "expected true or false, got '" + val + "'");
+         c.respawn = val == "true";
+       }},
+      {"seed", [&] { c.seed = parse_number<uint64_t>(key, val); }},
+      {"reward.progress_weight", [&] { as_double(c.reward.progress_weight); }},
+      {"reward.speed_weight", [&] { as_double(c.reward.speed_weight); }},
+      {"reward.success_reward", [&] { as_double(c.reward.success_reward); }},
+      {"reward.crash_penalty", [&] { as_double(c.reward.crash_penalty); }},
+      {"reward.out_of_road_penalty", [&] { as_double(c.reward.out_of_road_penalty); }},
+  };
+  auto it = setters.find(key);
+  if (it == setters.end()) throw ConfigError("scene." + key, "unknown configuration field");
+  it->second();
+}
+
+}  // namespace copo::sim

@@ -1,0 +1,41 @@
+#pragma once
+// Scene configuration: plain data with the spec's defaults. validate() names the bad field.
+#include <cstdint>
+#include <string>
+
+namespace copo::sim {
+
+struct RewardConfig {
+  double progress_weight = 1.0;  // per metre of progress along the reference lane
+  double speed_weight = 0.1;     // times v_kmh / max_speed
+  double success_reward = 10.0;
+  double crash_penalty = 10.0;        // subtracted on a crash
+  double out_of_road_penalty = 10.0;  // subtracted when leaving the road
+};
+
+struct SceneConfig {
+  std::string scene = "roundabout";
+  int num_agents = -1;      // -1: the scene's default (roundabout 40, intersection 30)
+  int horizon = 1000;       // env steps; respawning stops here
+  int max_agent_steps = 1000;  // an agent older than this ends with max_step
+  int delay_done = 10;      // env steps a crashed / out-of-road vehicle stays as an obstacle
+  double lidar_range = -1;  // -1: the scene's default (40 m)
+  int lidar_rays = 72;
+  int substeps = 5;         // physics substeps per env step
+  double physics_dt = 0.02;  // seconds per substep
+  bool respawn = true;
+  RewardConfig reward;
+  uint64_t seed = 0;
+};
+
+struct SceneSpec;
+
+// Fills the -1 defaults from the scene's spec and checks every field; throws ConfigError
+// naming the field ("scene.num_agents", "scene.horizon", ...).
+SceneConfig resolve_scene_config(const SceneConfig& config);
+
+// Applies one "key=value" override (keys as the field names above, reward ones prefixed
+// "reward."). Throws ConfigError for an unknown key or an unparsable value.
+void apply_scene_override(SceneConfig& config, const std::string& key_value);
+
+}  // namespace copo::sim

@@ -1,0 +1,84 @@
+// Observation assembly (sim.md section 3): 9 ego values, 10 navigation values, then the lidar.
+// Everything is written straight into the caller's row, without allocation.
+#include <algorithm>
+#include <cmath>
+
+#include "sim/scene.h"
+
+namespace copo::sim {
+namespace {
+
+inline float unit(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
+
+constexpr double kEdgeNorm = 18.0;      // (3 + 1) x 4.5 m
+constexpr double kNaviDistance = 50.0;  // checkpoints are capped at 50 m
+constexpr double kRadiusNorm = 60.0;    // largest curve radius of the block generator
+constexpr double kAngleNorm = 135.0;    // degrees
+
+// Radius, turn direction and arc angle of a lane, each mapped to [0, 1].
+void lane_shape(const Lane& lane, int num_lanes, float* out) {
+  if (!lane.is_arc()) {
+    out[0] = 0.0f;
+    out[1] = 0.5f;
+    out[2] = 0.5f;
+    return;
+  }
+  out[0] = unit(lane.radius() / (kRadiusNorm + num_lanes * lane.width()));
+  const int clockwise = -lane.turn();  // +1 clockwise (right turn), -1 counter-clockwise
+  out[1] = unit((clockwise + 1) * 0.5);
+  out[2] = unit((lane.sweep() / kDegToRad / kAngleNorm + 1.0) * 0.5);
+}
+
+}  // namespace
+
+void Scene::write_observation(const AgentState& a, float* out, int self_obstacle) const {
+  const RoadNetwork& net = *network_;
+  const VehicleParams& vp = physics_->params();
+  const std::vector<int>& route = *a.route;
+  const int road_id = a.current_route_road();
+  const Road& road = net.road(road_id);
+  const int ref_index = a.on_route ? a.lane : 0;
+  const Lane& ref = road.lanes[ref_index];
+  const Vec2 p{a.x, a.y};
+  const LaneCoord lc = ref.local(p);
+  const int n = static_cast<int>(road.lanes.size());
+  const double w = ref.width();
+
+  // Ego state.
+  const double to_left = 0.5 * w + ref_index * w - lc.l;
+  const double to_right = 0.5 * w + (n - 1 - ref_index) * w + lc.l;
+  out[0] = unit(to_left / kEdgeNorm);
+  out[1] = unit(to_right / kEdgeNorm);
+  // Alignment with the lane's right-hand normal: 0.5 when driving along the lane.
+  const double lane_heading = ref.heading_at(std::clamp(lc.s, 0.0, ref.length()));
+  out[2] = unit(std::cos(a.heading - (lane_heading - 0.5 * kPi)) * 0.5 + 0.5);
+  out[3] = unit((a.speed_kmh + 1.0) / (vp.max_speed_kmh + 1.0));
+  // The original divides a value in [-1, 1] by 60 (a quirk); we normalise the real angle.
+  out[4] = unit((a.steering / (vp.max_steer_deg * kDegToRad) + 1.0) * 0.5);
+  out[5] = unit((a.last_action[0] + 1.0) * 0.5);
+  out[6] = unit((a.last_action[1] + 1.0) * 0.5);
+  out[7] = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);
+  out[8] = unit((lc.l * 2.0 / 4.5 + 1.0) * 0.5);
+
+  // Navigation: the centre of the current route road's end and of the next road's end.
+  const Vec2 fwd = unit_vector(a.heading);
+  const Vec2 right{fwd.y, -fwd.x};
+  const int next_road =
+      a.route_pos + 1 < static_cast<int>(route.size()) ? route[a.route_pos + 1] : road_id;
+  const int checkpoints[2] = {road_id, next_road};
+  for (int c = 0; c < 2; ++c) {
+    Vec2 d = road_checkpoint_[checkpoints[c]] - p;
+    const double dn = d.norm();
+    if (dn > kNaviDistance) d = d * (kNaviDistance / dn);
+    float* o = out + 9 + 5 * c;
+    o[0] = unit((d.dot(fwd) / kNaviDistance + 1.0) * 0.5);
+    o[1] = unit((d.dot(right) / kNaviDistance + 1.0) * 0.5);
+    const Road& r = net.road(checkpoints[c]);
+    lane_shape(c == 0 ? ref : r.lanes[0], static_cast<int>(r.lanes.size()), o + 2);
+  }
+
+  // Lidar over every vehicle body in the world (alive and obstacles) but the ego.
+  lidar_.scan(a.x, a.y, a.heading, obstacles_, self_obstacle, out + 19);
+}
+
+}  // namespace copo::sim
