@@ -44,7 +44,7 @@ struct AgentState {
   double x = 0, y = 0, heading = 0, speed_kmh = 0, steering = 0;
   double last_x = 0, last_y = 0, last_heading = 0;
   float last_action[2] = {0.0f, 0.0f};
-  int age = 0;             // env steps since spawn
+  int age = 0;               // env steps since spawn
   bool spawned_now = false;  // spawned in the current step: reward 0
   bool crashed = false;      // a contact with another vehicle in this step's substeps
   float reward = 0.0f;

@@ -10,8 +10,8 @@ namespace copo::sim {
 inline bool boxes_overlap(const Obstacle& a, const Obstacle& b) {
   const double dx = b.x - a.x, dy = b.y - a.y;
   if (dx * dx + dy * dy > (a.radius + b.radius) * (a.radius + b.radius)) return false;
-  const double axes[4][2] = {{a.cos_h, a.sin_h}, {-a.sin_h, a.cos_h}, {b.cos_h, b.sin_h},
-                             {-b.sin_h, b.cos_h}};
+  const double axes[4][2] = {
+      {a.cos_h, a.sin_h}, {-a.sin_h, a.cos_h}, {b.cos_h, b.sin_h}, {-b.sin_h, b.cos_h}};
   for (const auto& ax : axes) {
     const double centre = std::abs(dx * ax[0] + dy * ax[1]);
     const double ra = a.half_length * std::abs(a.cos_h * ax[0] + a.sin_h * ax[1]) +

@@ -48,26 +48,27 @@ std::shared_ptr<const RoadNetwork> build_intersection() {
       road.arm = k;
       return road;
     };
-    Road r_in = make(arm + "_in", arm_in0, [&](RoadPen& p) { return p.straight(arm_length); },
-                     Y, B, W, true);
+    Road r_in = make(
+        arm + "_in", arm_in0, [&](RoadPen& p) { return p.straight(arm_length); }, Y, B, W, true);
     r_in.spawn = true;
     arm_in[k] = net->add_road(std::move(r_in));
-    Road r_out = make(arm + "_out", arm_out0, [&](RoadPen& p) { return p.straight(arm_length); },
-                      Y, B, W, true);
+    Road r_out = make(
+        arm + "_out", arm_out0, [&](RoadPen& p) { return p.straight(arm_length); }, Y, B, W, true);
     r_out.destination = true;
     arm_out[k] = net->add_road(std::move(r_out));
-    right[k] = net->add_road(make(arm + "_right", box_in0,
-                                  [](RoadPen& p) { return p.arc(13.5, 90, -1); }, N, N, W, true));
-    straight[k] = net->add_road(make(arm + "_straight", box_in0,
-                                     [&](RoadPen& p) { return p.straight(box); }, N, N, N, false));
-    left[k] = net->add_road(make(arm + "_left", box_in0,
-                                 [](RoadPen& p) { return p.arc(17.0, 90, +1); }, N, N, N, false));
-    uturn[k] = net->add_road(make(arm + "_uturn", box_in0,
-                                  [](RoadPen& p) { return p.arc(1.75, 180, +1); }, N, N, N, false));
+    right[k] = net->add_road(make(
+        arm + "_right", box_in0, [](RoadPen& p) { return p.arc(13.5, 90, -1); }, N, N, W, true));
+    straight[k] = net->add_road(make(
+        arm + "_straight", box_in0, [&](RoadPen& p) { return p.straight(box); }, N, N, N, false));
+    left[k] = net->add_road(make(
+        arm + "_left", box_in0, [](RoadPen& p) { return p.arc(17.0, 90, +1); }, N, N, N, false));
+    uturn[k] = net->add_road(make(
+        arm + "_uturn", box_in0, [](RoadPen& p) { return p.arc(1.75, 180, +1); }, N, N, N, false));
   }
   // Rotating by +90 degrees maps west to south: the arm to the right of arm k is k + 1.
   for (int k = 0; k < 4; ++k) {
-    for (int movement : {right[k], straight[k], left[k], uturn[k]}) net->connect(arm_in[k], movement);
+    for (int movement : {right[k], straight[k], left[k], uturn[k]})
+      net->connect(arm_in[k], movement);
     net->connect(right[k], arm_out[(k + 1) % 4]);
     net->connect(straight[k], arm_out[(k + 2) % 4]);
     net->connect(left[k], arm_out[(k + 3) % 4]);

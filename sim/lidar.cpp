@@ -17,8 +17,9 @@ inline double fast_atan2(double y, double x) {
   const double a = mn / mx;
   const double s = a * a;
   // Minimax polynomial for atan on [0, 1].
-  double r = ((((-0.0117212 * s + 0.05265332) * s - 0.11643287) * s + 0.19354346) * s -
-              0.33262347) * s + 0.99997726;
+  double r =
+      ((((-0.0117212 * s + 0.05265332) * s - 0.11643287) * s + 0.19354346) * s - 0.33262347) * s +
+      0.99997726;
   r *= a;
   if (ay > ax) r = 0.5 * kPi - r;
   if (x < 0) r = kPi - r;

@@ -33,7 +33,7 @@ class Lidar {
  private:
   int num_rays_;
   double range_;
-  double step_;  // radians between rays
+  double step_;                        // radians between rays
   std::vector<double> cos_i_, sin_i_;  // cos/sin of i * step
 };
 

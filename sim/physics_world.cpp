@@ -1,8 +1,8 @@
 #include "sim/physics_world.h"
 
+#include <BulletDynamics/Vehicle/btRaycastVehicle.h>
 #include <btBulletDynamicsCommon.h>
 
-#include <BulletDynamics/Vehicle/btRaycastVehicle.h>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,7 +14,8 @@ namespace {
 // the step). btRaycastVehicle only needs a non-null result and the hit data.
 class FlatGroundRaycaster : public btVehicleRaycaster {
  public:
-  void* castRay(const btVector3& from, const btVector3& to, btVehicleRaycasterResult& result) override {
+  void* castRay(const btVector3& from, const btVector3& to,
+                btVehicleRaycasterResult& result) override {
     const btScalar z0 = from.z(), z1 = to.z();
     if (z0 < btScalar(0) || z1 > btScalar(0) || z0 == z1) return nullptr;
     const btScalar f = z0 / (z0 - z1);
@@ -193,7 +194,8 @@ void PhysicsWorld::substep(double dt) {
     bool touching = false;
     for (int c = 0; c < mf->getNumContacts() && !touching; ++c)
       touching = mf->getContactPoint(c).getDistance() <= btScalar(0);
-    if (touching) contacts_.emplace_back(mf->getBody0()->getUserIndex(), mf->getBody1()->getUserIndex());
+    if (touching)
+      contacts_.emplace_back(mf->getBody0()->getUserIndex(), mf->getBody1()->getUserIndex());
   }
 }
 

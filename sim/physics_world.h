@@ -18,10 +18,10 @@ struct VehicleControl {
 
 struct VehicleState {
   double x = 0, y = 0, z = 0;
-  double heading = 0;    // direction of the chassis' forward axis, radians CCW from +x
-  double vx = 0, vy = 0;  // world-frame horizontal velocity, m/s
-  double speed = 0;       // |horizontal velocity|, m/s
-  double steering = 0;    // current front-wheel steering angle, radians
+  double heading = 0;         // direction of the chassis' forward axis, radians CCW from +x
+  double vx = 0, vy = 0;      // world-frame horizontal velocity, m/s
+  double speed = 0;           // |horizontal velocity|, m/s
+  double steering = 0;        // current front-wheel steering angle, radians
   double roll_pitch_cos = 1;  // cosine of the chassis' tilt from upright
 };
 

@@ -16,8 +16,8 @@ struct Road {
   std::vector<Lane> lanes;  // all lanes of a road have the same length on straights
   std::vector<int> next;    // lane i continues on lane i of each successor road
   std::vector<int> prev;
-  bool spawn = false;        // inbound entry road: agents spawn here
-  bool destination = false;  // outbound exit road: agents may be sent here
+  bool spawn = false;           // inbound entry road: agents spawn here
+  bool destination = false;     // outbound exit road: agents may be sent here
   bool sidewalk_right = false;  // a 3 m sidewalk beyond the right edge (drawn; it is off-road)
   int arm = -1;                 // index of the arm an entry/exit road belongs to
 };

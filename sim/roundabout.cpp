@@ -62,8 +62,8 @@ std::shared_ptr<const RoadNetwork> build_roundabout() {
   for (int k = 0; k < 4; ++k) {
     const double a = 0.5 * kPi * k;
     const std::string arm = kArmNames[k];
-    auto make = [&](const std::string& name, Pose start, auto build, LineType left,
-                    LineType right, bool sidewalk) {
+    auto make = [&](const std::string& name, Pose start, auto build, LineType left, LineType right,
+                    bool sidewalk) {
       const Pose s = rotate_about(start, centre, a);
       RoadPen pen(s.p, s.heading, 2, w);
       Road road;
@@ -74,24 +74,22 @@ std::shared_ptr<const RoadNetwork> build_roundabout() {
       road.arm = k;
       return road;
     };
-    Road r_in = make(arm + "_in", arm_in0, [](RoadPen& p) { return p.straight(kArmLength); }, Y,
-                     W, true);
+    Road r_in = make(
+        arm + "_in", arm_in0, [](RoadPen& p) { return p.straight(kArmLength); }, Y, W, true);
     r_in.spawn = true;
     arm_in[k] = net->add_road(std::move(r_in));
-    Road r_out = make(arm + "_out", arm_out0, [](RoadPen& p) { return p.straight(kArmLength); },
-                      Y, W, true);
+    Road r_out = make(
+        arm + "_out", arm_out0, [](RoadPen& p) { return p.straight(kArmLength); }, Y, W, true);
     r_out.destination = true;
     arm_out[k] = net->add_road(std::move(r_out));
-    entry[k] = net->add_road(make(arm + "_entry", entry0,
-                                  [](RoadPen& p) { return p.arc(13.5, 70, -1); }, W, W, true));
-    ring_a[k] = net->add_road(
-        make(arm + "_ring_a", ring_a0, [](RoadPen& p) { return p.arc(37.0, 50, +1); }, W, W,
-             false));
-    exit[k] = net->add_road(make(arm + "_exit", split0,
-                                 [](RoadPen& p) { return p.arc(13.5, 70, -1); }, W, W, true));
-    ring_b[k] = net->add_road(
-        make(arm + "_ring_b", split0, [](RoadPen& p) { return p.arc(31.09, 40, +1); }, W, W,
-             false));
+    entry[k] = net->add_road(make(
+        arm + "_entry", entry0, [](RoadPen& p) { return p.arc(13.5, 70, -1); }, W, W, true));
+    ring_a[k] = net->add_road(make(
+        arm + "_ring_a", ring_a0, [](RoadPen& p) { return p.arc(37.0, 50, +1); }, W, W, false));
+    exit[k] = net->add_road(make(
+        arm + "_exit", split0, [](RoadPen& p) { return p.arc(13.5, 70, -1); }, W, W, true));
+    ring_b[k] = net->add_road(make(
+        arm + "_ring_b", split0, [](RoadPen& p) { return p.arc(31.09, 40, +1); }, W, W, false));
   }
   for (int k = 0; k < 4; ++k) {
     const int n = (k + 1) % 4;

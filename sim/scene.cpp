@@ -12,11 +12,16 @@ namespace copo::sim {
 
 const char* termination_name(Termination t) {
   switch (t) {
-    case Termination::kNone: return "none";
-    case Termination::kSuccess: return "success";
-    case Termination::kCrash: return "crash";
-    case Termination::kOutOfRoad: return "out_of_road";
-    case Termination::kMaxStep: return "max_step";
+    case Termination::kNone:
+      return "none";
+    case Termination::kSuccess:
+      return "success";
+    case Termination::kCrash:
+      return "crash";
+    case Termination::kOutOfRoad:
+      return "out_of_road";
+    case Termination::kMaxStep:
+      return "max_step";
   }
   return "unknown";
 }
@@ -78,9 +83,11 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
   } else {
     for (const ManualSpawn& m : spawns) {
       if (m.road < 0 || m.road >= network_->num_roads())
-        throw std::invalid_argument("ManualSpawn.road " + std::to_string(m.road) + " does not exist");
+        throw std::invalid_argument("ManualSpawn.road " + std::to_string(m.road) +
+                                    " does not exist");
       if (m.lane < 0 || m.lane >= static_cast<int>(network_->road(m.road).lanes.size()))
-        throw std::invalid_argument("ManualSpawn.lane " + std::to_string(m.lane) + " does not exist");
+        throw std::invalid_argument("ManualSpawn.lane " + std::to_string(m.lane) +
+                                    " does not exist");
       spawn(m.road, m.lane, m.s, m.l, m.heading_offset, m.speed, m.destination);
     }
   }
@@ -177,7 +184,8 @@ void Scene::step_physics_only(std::span<const AgentAction> actions) {
 }
 
 const StepResult& Scene::step(std::span<const AgentAction> actions) {
-  if (result_.episode_done) throw std::logic_error("Scene::step after the episode ended; call reset()");
+  if (result_.episode_done)
+    throw std::logic_error("Scene::step after the episode ended; call reset()");
   if (!physics_) throw std::logic_error("Scene::step before reset()");
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
@@ -235,9 +243,9 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   // Agents that ended in this step: crashed and out-of-road ones stay as static obstacles.
   for (AgentState& a : agents_) {
     if (!a.alive() || a.termination == Termination::kNone) continue;
-    const bool stays = (a.termination == Termination::kCrash ||
-                        a.termination == Termination::kOutOfRoad) &&
-                       config_.delay_done > 0;
+    const bool stays =
+        (a.termination == Termination::kCrash || a.termination == Termination::kOutOfRoad) &&
+        config_.delay_done > 0;
     if (stays) {
       physics_->freeze_vehicle(a.vehicle);
       a.phase = AgentPhase::kObstacle;
@@ -328,12 +336,19 @@ void Scene::compute_reward_and_termination(AgentState& a) {
   const double s_now = ref.local(p).s, s_last = ref.local(last).s;
   const RewardConfig& rc = config_.reward;
   switch (t) {
-    case Termination::kSuccess: a.reward = static_cast<float>(rc.success_reward); break;
-    case Termination::kCrash: a.reward = static_cast<float>(-rc.crash_penalty); break;
-    case Termination::kOutOfRoad: a.reward = static_cast<float>(-rc.out_of_road_penalty); break;
+    case Termination::kSuccess:
+      a.reward = static_cast<float>(rc.success_reward);
+      break;
+    case Termination::kCrash:
+      a.reward = static_cast<float>(-rc.crash_penalty);
+      break;
+    case Termination::kOutOfRoad:
+      a.reward = static_cast<float>(-rc.out_of_road_penalty);
+      break;
     default:
-      a.reward = static_cast<float>(rc.progress_weight * (s_now - s_last) +
-                                    rc.speed_weight * a.speed_kmh / physics_->params().max_speed_kmh);
+      a.reward =
+          static_cast<float>(rc.progress_weight * (s_now - s_last) +
+                             rc.speed_weight * a.speed_kmh / physics_->params().max_speed_kmh);
   }
   double done_length = 0.0;
   for (int k = 0; k < a.route_pos; ++k) done_length += net.road(route[k]).lanes[0].length();

@@ -133,8 +133,8 @@ class Scene {
   std::vector<Vec2> road_checkpoint_;   // road centre at the end of each road
   std::vector<float> obs_buffer_;
   std::vector<int> result_agent_index_;
-  std::vector<Action> pending_;          // this step's action per index in agents_
-  std::vector<int> vehicle_to_agent_;    // physics handle -> index in agents_
+  std::vector<Action> pending_;        // this step's action per index in agents_
+  std::vector<int> vehicle_to_agent_;  // physics handle -> index in agents_
   StepResult result_;
   SceneTimings timings_;
 };

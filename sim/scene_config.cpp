@@ -33,7 +33,8 @@ SceneConfig resolve_scene_config(const SceneConfig& in) {
   if (c.num_agents == -1) c.num_agents = spec.default_agents;
   if (c.lidar_range == -1) c.lidar_range = spec.lidar_range;
   const int capacity = spec.network->spawn_capacity();
-  require(c.num_agents >= 1, "num_agents", "must be at least 1 (got " + std::to_string(c.num_agents) + ")");
+  require(c.num_agents >= 1, "num_agents",
+          "must be at least 1 (got " + std::to_string(c.num_agents) + ")");
   require(c.num_agents <= capacity, "num_agents",
           std::to_string(c.num_agents) + " exceeds the spawn capacity " + std::to_string(capacity) +
               " of " + c.scene);

@@ -15,13 +15,13 @@ struct RewardConfig {
 
 struct SceneConfig {
   std::string scene = "roundabout";
-  int num_agents = -1;      // -1: the scene's default (roundabout 40, intersection 30)
-  int horizon = 1000;       // env steps; respawning stops here
+  int num_agents = -1;         // -1: the scene's default (roundabout 40, intersection 30)
+  int horizon = 1000;          // env steps; respawning stops here
   int max_agent_steps = 1000;  // an agent older than this ends with max_step
-  int delay_done = 10;      // env steps a crashed / out-of-road vehicle stays as an obstacle
-  double lidar_range = -1;  // -1: the scene's default (40 m)
+  int delay_done = 10;         // env steps a crashed / out-of-road vehicle stays as an obstacle
+  double lidar_range = -1;     // -1: the scene's default (40 m)
   int lidar_rays = 72;
-  int substeps = 5;         // physics substeps per env step
+  int substeps = 5;          // physics substeps per env step
   double physics_dt = 0.02;  // seconds per substep
   bool respawn = true;
   RewardConfig reward;

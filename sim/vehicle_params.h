@@ -8,10 +8,10 @@ struct VehicleParams {
   double chassis_height = 1.19;
   double mass = 1100.0;
   double wheel_radius = 0.313;
-  double wheel_lateral = 0.815;     // |x| of the wheel connection points
-  double wheel_front = 1.05234;     // +y of the front connection points
-  double wheel_rear = 1.4166;       // -y of the rear connection points
-  double wheel_height = 0.113;      // connection points above the chassis floor (body origin)
+  double wheel_lateral = 0.815;  // |x| of the wheel connection points
+  double wheel_front = 1.05234;  // +y of the front connection points
+  double wheel_rear = 1.4166;    // -y of the rear connection points
+  double wheel_height = 0.113;   // connection points above the chassis floor (body origin)
   double suspension_rest = 0.4;
   double suspension_travel_cm = 15.0;
   double suspension_stiffness = 40.0;
@@ -23,11 +23,11 @@ struct VehicleParams {
   double ground_friction = 0.9;
   double gravity = 9.81;
   double max_steer_deg = 40.0;
-  double engine_force = 800.0;   // per wheel at full throttle
-  double idle_brake = 2.0;       // brake while throttle >= 0
-  double brake_force = 150.0;    // per wheel at full brake
-  double max_speed_kmh = 80.0;   // engine cut above this
-  bool allow_reverse = false;    // Parking Lot: negative throttle drives backwards
+  double engine_force = 800.0;  // per wheel at full throttle
+  double idle_brake = 2.0;      // brake while throttle >= 0
+  double brake_force = 150.0;   // per wheel at full brake
+  double max_speed_kmh = 80.0;  // engine cut above this
+  bool allow_reverse = false;   // Parking Lot: negative throttle drives backwards
 };
 
 }  // namespace copo::sim

@@ -1,4 +1,3 @@
-if(FALSE)
 add_executable(copo_sim_tests
   lane_test.cpp
   road_network_test.cpp
@@ -12,5 +11,4 @@ target_link_libraries(copo_sim_tests PRIVATE copo_sim copo_common GTest::gtest_m
 include(GoogleTest)
 gtest_discover_tests(copo_sim_tests DISCOVERY_TIMEOUT 60)
 
-endif()
 add_subdirectory(bench)

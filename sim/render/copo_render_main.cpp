@@ -1,6 +1,5 @@
 // copo_render: steps a scene with a simple policy and writes a top-down PNG.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -27,7 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("--width", width, "image width in pixels")->check(CLI::Range(100, 10000));
   app.add_option("--set", overrides, "scene config override key=value (repeatable)");
   app.add_flag("--ids", ids, "draw agent ids");
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error (default: $COPO_LOG_LEVEL or info)");
+  app.add_option("--log-level", log_level,
+                 "trace|debug|info|warn|error (default: $COPO_LOG_LEVEL or info)");
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
@@ -66,8 +66,9 @@ int main(int argc, char** argv) {
     opt.width_px = width;
     opt.draw_ids = ids;
     copo::render::render_scene_png(scene, out, opt);
-    spdlog::info("wrote {} ({} at step {}, {} alive; so far {} success, {} crash, {} out of road)", out,
-                 scene_name, scene.episode_step(), scene.num_alive(), successes, crashes, out_of_road);
+    spdlog::info("wrote {} ({} at step {}, {} alive; so far {} success, {} crash, {} out of road)",
+                 out, scene_name, scene.episode_step(), scene.num_alive(), successes, crashes,
+                 out_of_road);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_render: error: %s\n", e.what());
     return 2;

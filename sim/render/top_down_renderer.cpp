@@ -25,12 +25,23 @@ void agent_colour(int id, double& r, double& g, double& b) {
   const int i = static_cast<int>(h);
   const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   switch (i % 6) {
-    case 0: r = v, g = t, b = p; break;
-    case 1: r = q, g = v, b = p; break;
-    case 2: r = p, g = v, b = t; break;
-    case 3: r = p, g = q, b = v; break;
-    case 4: r = t, g = p, b = v; break;
-    default: r = v, g = p, b = q;
+    case 0:
+      r = v, g = t, b = p;
+      break;
+    case 1:
+      r = q, g = v, b = p;
+      break;
+    case 2:
+      r = p, g = v, b = t;
+      break;
+    case 3:
+      r = p, g = q, b = v;
+      break;
+    case 4:
+      r = t, g = p, b = v;
+      break;
+    default:
+      r = v, g = p, b = q;
   }
 }
 
@@ -38,8 +49,10 @@ void trace_offset(cairo_t* cr, const View& v, const Lane& lane, double l, double
   const int n = std::max(2, static_cast<int>(std::ceil((s1 - s0) / 0.5)) + 1);
   for (int i = 0; i < n; ++i) {
     const Vec2 p = lane.position(s0 + (s1 - s0) * i / (n - 1), l);
-    if (i == 0) cairo_move_to(cr, v.px(p.x), v.py(p.y));
-    else cairo_line_to(cr, v.px(p.x), v.py(p.y));
+    if (i == 0)
+      cairo_move_to(cr, v.px(p.x), v.py(p.y));
+    else
+      cairo_line_to(cr, v.px(p.x), v.py(p.y));
   }
 }
 
@@ -57,8 +70,10 @@ void fill_band(cairo_t* cr, const View& v, const Lane& lane, double l0, double l
 void draw_line(cairo_t* cr, const View& v, const Lane& lane, double l, LineType type) {
   if (type == LineType::kNone) return;
   cairo_set_line_width(cr, std::max(1.0, 0.15 * v.scale));
-  if (type == LineType::kContinuousYellow) cairo_set_source_rgb(cr, 0.93, 0.71, 0.10);
-  else cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+  if (type == LineType::kContinuousYellow)
+    cairo_set_source_rgb(cr, 0.93, 0.71, 0.10);
+  else
+    cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
   if (type == LineType::kBroken) {
     // 3 m painted, 3 m gap, as dashes along s.
     for (double s = 0.0; s < lane.length(); s += 6.0) {
@@ -83,7 +98,8 @@ void render_scene_png(const sim::Scene& scene, const std::string& path, const Re
   const int height_px = static_cast<int>(std::ceil(world_h * scale));
   const View v{scale, b.min_x, b.max_y, margin};
 
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, opt.width_px, height_px);
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, opt.width_px, height_px);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -93,11 +109,13 @@ void render_scene_png(const sim::Scene& scene, const std::string& path, const Re
   for (const sim::Road& r : net.roads()) {
     if (!r.sidewalk_right) continue;
     const Lane& last = r.lanes.back();
-    fill_band(cr, v, last, -0.5 * last.width(), -0.5 * last.width() - sim::RoadNetwork::kSidewalkWidth);
+    fill_band(cr, v, last, -0.5 * last.width(),
+              -0.5 * last.width() - sim::RoadNetwork::kSidewalkWidth);
   }
   cairo_set_source_rgb(cr, 0.93, 0.93, 0.93);
   for (const sim::Road& r : net.roads())
-    for (const Lane& lane : r.lanes) fill_band(cr, v, lane, -0.5 * lane.width(), 0.5 * lane.width());
+    for (const Lane& lane : r.lanes)
+      fill_band(cr, v, lane, -0.5 * lane.width(), 0.5 * lane.width());
   for (const sim::Road& r : net.roads()) {
     for (size_t i = 0; i < r.lanes.size(); ++i) {
       const Lane& lane = r.lanes[i];
@@ -115,8 +133,10 @@ void render_scene_png(const sim::Scene& scene, const std::string& path, const Re
     const double hl = 0.5 * veh.length * scale, hw = 0.5 * veh.width * scale;
     cairo_rectangle(cr, -hl, -hw, 2 * hl, 2 * hw);
     double r, g, bl;
-    if (veh.obstacle) r = 0.85, g = 0.1, bl = 0.1;
-    else agent_colour(veh.id, r, g, bl);
+    if (veh.obstacle)
+      r = 0.85, g = 0.1, bl = 0.1;
+    else
+      agent_colour(veh.id, r, g, bl);
     cairo_set_source_rgb(cr, r, g, bl);
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);

@@ -10,7 +10,7 @@
 namespace copo::render {
 
 struct RenderOptions {
-  int width_px = 1200;   // the height follows the scene's aspect ratio
+  int width_px = 1200;  // the height follows the scene's aspect ratio
   double margin_m = 6.0;
   bool draw_ids = false;
 };

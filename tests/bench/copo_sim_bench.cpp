@@ -2,7 +2,6 @@
 // Bullet world stepped alone (same vehicles, substeps and actions), and prints one JSON object.
 // Actions: full throttle with a small steering sinusoid, so that agents drive, crash and respawn.
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -64,8 +63,10 @@ int main(int argc, char** argv) {
       if (r->episode_done) {
         r = &scene.reset(seed + episodes++);
       }
-      if (policy == "follow") follower.act_all(scene, actions);
-      else sinusoid_actions(*r, t, actions);
+      if (policy == "follow")
+        follower.act_all(scene, actions);
+      else
+        sinusoid_actions(*r, t, actions);
       agent_steps += static_cast<long>(actions.size());
       r = &scene.step(actions);  // only step() is timed (scene.timings())
       for (const auto& a : r->agents) {
@@ -84,7 +85,8 @@ int main(int argc, char** argv) {
     sinusoid_actions(*r, 0, fixed);
     const auto t1 = Clock::now();
     for (int t = 0; t < steps; ++t) {
-      for (auto& a : fixed) a.action.steering = static_cast<float>(0.1 * std::sin(0.1 * t + 0.7 * a.id));
+      for (auto& a : fixed)
+        a.action.steering = static_cast<float>(0.1 * std::sin(0.1 * t + 0.7 * a.id));
       scene.step_physics_only(fixed);
     }
     const double bullet_s = std::chrono::duration<double>(Clock::now() - t1).count();
@@ -100,8 +102,8 @@ int main(int argc, char** argv) {
         "\"successes\": %ld, \"crashes\": %ld, \"out_of_road\": %ld}\n",
         scene_name.c_str(), scene.config().num_agents, scene.obs_dim(), steps, env_sps,
         agent_steps / full_s, static_cast<double>(agent_steps) / steps, bullet_sps,
-        bullet_sps / env_sps, full_s / physics_in_run_s, policy.c_str(), 1e6 * full_s / agent_steps, episodes, spawned, successes, crashes,
-        out_of_road);
+        bullet_sps / env_sps, full_s / physics_in_run_s, policy.c_str(), 1e6 * full_s / agent_steps,
+        episodes, spawned, successes, crashes, out_of_road);
     if (!json) std::fprintf(stderr, "(--json prints only the object above)\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_sim_bench: error: %s\n", e.what());

@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "sim/scene_catalog.h"
+#include "test_util.h"
+
+namespace copo::sim {
+namespace {
+
+class NetworkTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::shared_ptr<const RoadNetwork> net = scene_spec(GetParam()).network;
+};
+
+// Lane i of a road ends exactly where lane i of each successor starts, with the same heading.
+TEST_P(NetworkTest, ConnectionsAreContinuous) {
+  int joints = 0;
+  for (const Road& r : net->roads()) {
+    for (int next : r.next) {
+      const Road& n = net->road(next);
+      ASSERT_EQ(r.lanes.size(), n.lanes.size()) << r.name << " -> " << n.name;
+      for (size_t i = 0; i < r.lanes.size(); ++i) {
+        const Lane& a = r.lanes[i];
+        const Lane& b = n.lanes[i];
+        EXPECT_LT((a.end() - b.start()).norm(), 1e-6)
+            << r.name << " -> " << n.name << " lane " << i;
+        EXPECT_NEAR(wrap_angle(a.heading_at(a.length()) - b.heading_at(0)), 0.0, 1e-9)
+            << r.name << " -> " << n.name;
+        ++joints;
+      }
+    }
+  }
+  EXPECT_GT(joints, 20);
+}
+
+TEST_P(NetworkTest, LanesAreParallelAtLaneWidth) {
+  for (const Road& r : net->roads()) {
+    for (size_t i = 1; i < r.lanes.size(); ++i) {
+      for (double f : {0.0, 0.5, 1.0}) {
+        const Lane& a = r.lanes[0];
+        const Vec2 p = r.lanes[i].position(f * r.lanes[i].length());
+        const LaneCoord c = a.local(p);
+        EXPECT_NEAR(c.l, -kLaneWidth * static_cast<double>(i), 1e-9) << r.name;
+      }
+    }
+  }
+}
+
+TEST_P(NetworkTest, SpawnCapacityAndSlots) {
+  // 4 arms x 2 lanes x 6 slots (s = 4, 12, ..., 44 on the 50 usable metres of a 60 m arm).
+  EXPECT_EQ(net->spawn_capacity(), 48);
+  for (const SpawnSlot& slot : net->spawn_slots()) {
+    EXPECT_DOUBLE_EQ(slot.s, 4.0 + 8.0 * slot.index);
+    EXPECT_LE(slot.s + 4.0, net->road(slot.road).lanes[slot.lane].length() - 10.0 + 1e-9);
+  }
+  EXPECT_EQ(net->spawn_roads().size(), 4u);
+  EXPECT_EQ(net->destination_roads().size(), 4u);
+}
+
+// Every spawn road reaches every destination, and no route with fewer roads exists
+// (checked by an exhaustive depth-limited search).
+TEST_P(NetworkTest, RoutesAreValidAndShortest) {
+  for (int from : net->spawn_roads()) {
+    for (int to : net->destination_roads()) {
+      const std::vector<int>& route = net->route(from, to);
+      ASSERT_FALSE(route.empty()) << net->road(from).name << " -> " << net->road(to).name;
+      EXPECT_EQ(route.front(), from);
+      EXPECT_EQ(route.back(), to);
+      for (size_t k = 0; k + 1 < route.size(); ++k) {
+        const auto& nx = net->road(route[k]).next;
+        EXPECT_NE(std::find(nx.begin(), nx.end(), route[k + 1]), nx.end());
+      }
+      std::function<bool(int, int)> reach = [&](int road, int depth) {
+        if (road == to) return true;
+        if (depth == 0) return false;
+        for (int n : net->road(road).next)
+          if (reach(n, depth - 1)) return true;
+        return false;
+      };
+      EXPECT_FALSE(reach(from, static_cast<int>(route.size()) - 2))
+          << "a shorter route exists from " << net->road(from).name << " to " << net->road(to).name;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, NetworkTest, ::testing::Values("roundabout", "intersection"));
+
+TEST(Roundabout, GeometryMatchesSpec) {
+  auto net = build_roundabout();
+  // The ring's centre: the entry arcs of opposite arms are symmetric about (105.43, -1.75).
+  const Road& west_entry = net->road(test::find_road(*net, "west_entry"));
+  const Road& east_entry = net->road(test::find_road(*net, "east_entry"));
+  const Vec2 mid = (west_entry.lanes[0].end() + east_entry.lanes[0].end()) * 0.5;
+  EXPECT_NEAR(mid.x, 105.43, 0.01);
+  EXPECT_NEAR(mid.y, -1.75, 0.01);
+  // Radii and sweeps of the spec, lane 0 / lane 1.
+  const Road& ring_a = net->road(test::find_road(*net, "west_ring_a"));
+  EXPECT_NEAR(ring_a.lanes[0].radius(), 37.0, 1e-9);
+  EXPECT_NEAR(ring_a.lanes[1].radius(), 40.5, 1e-9);
+  EXPECT_NEAR(ring_a.lanes[0].sweep(), 50 * kDegToRad, 1e-9);
+  EXPECT_EQ(ring_a.lanes[0].turn(), +1);
+  EXPECT_NEAR(west_entry.lanes[0].radius(), 13.5, 1e-9);
+  EXPECT_NEAR(west_entry.lanes[1].radius(), 10.0, 1e-9);
+  EXPECT_EQ(west_entry.lanes[0].turn(), -1);
+  const Road& ring_b = net->road(test::find_road(*net, "west_ring_b"));
+  EXPECT_NEAR(ring_b.lanes[0].radius(), 31.09, 1e-9);
+  EXPECT_NEAR(ring_b.lanes[1].radius(), 34.59, 1e-9);
+  // The west arm's inbound lane 0 runs along +x from x = 0 beside the centre line y = -1.75.
+  const Road& west_in = net->road(test::find_road(*net, "west_in"));
+  EXPECT_NEAR(west_in.lanes[0].start().x, 0.0, 1e-9);
+  EXPECT_NEAR(west_in.lanes[0].start().y, -3.5, 1e-9);
+  EXPECT_NEAR(west_in.lanes[0].length(), 60.0, 1e-9);
+  // The west exit ends on the south arm's outbound lane 0 at x = 105.43 - 1.75.
+  const Road& west_exit = net->road(test::find_road(*net, "west_exit"));
+  EXPECT_NEAR(west_exit.lanes[0].end().x, 105.43 - 1.75, 0.01);
+}
+
+TEST(Intersection, GeometryMatchesSpec) {
+  auto net = build_intersection();
+  const Road& right = net->road(test::find_road(*net, "west_right"));
+  const Road& left = net->road(test::find_road(*net, "west_left"));
+  const Road& uturn = net->road(test::find_road(*net, "west_uturn"));
+  const Road& straight = net->road(test::find_road(*net, "west_straight"));
+  EXPECT_NEAR(right.lanes[0].radius(), 13.5, 1e-9);
+  EXPECT_NEAR(right.lanes[1].radius(), 10.0, 1e-9);
+  EXPECT_NEAR(left.lanes[0].radius(), 17.0, 1e-9);
+  EXPECT_NEAR(left.lanes[1].radius(), 20.5, 1e-9);
+  EXPECT_NEAR(uturn.lanes[0].radius(), 1.75, 1e-9);
+  EXPECT_NEAR(uturn.lanes[1].radius(), 5.25, 1e-9);
+  EXPECT_NEAR(uturn.lanes[0].sweep(), kPi, 1e-9);
+  EXPECT_NEAR(straight.lanes[0].length(), 30.5, 1e-9);
+  // Right turn from the west arm lands on the south arm's outbound lanes.
+  const Road& south_out = net->road(test::find_road(*net, "south_out"));
+  EXPECT_LT((right.lanes[0].end() - south_out.lanes[0].start()).norm(), 1e-9);
+  EXPECT_LT((right.lanes[1].end() - south_out.lanes[1].start()).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace copo::sim

@@ -1,0 +1,163 @@
+// Targeted behaviour of the scenes: crashes, leaving the road, reaching destinations, steering.
+#include <gtest/gtest.h>
+
+#include "sim/route_follower.h"
+#include "sim/scene.h"
+#include "test_util.h"
+
+namespace copo::sim {
+namespace {
+
+SceneConfig lone_config(const std::string& scene) {
+  SceneConfig c;
+  c.scene = scene;
+  c.respawn = false;
+  return c;
+}
+
+const AgentStep* find(const StepResult& r, AgentId id) {
+  for (const auto& a : r.agents)
+    if (a.id == id) return &a;
+  return nullptr;
+}
+
+TEST(SceneBehaviour, HeadOnPairCrashes) {
+  Scene scene(lone_config("roundabout"));
+  const int road = test::find_road(scene.network(), "west_in");
+  ManualSpawn spawns[2] = {{road, 0, 15.0, 0.0, 0.0, 0.0, -1}, {road, 0, 35.0, 0.0, kPi, 0.0, -1}};
+  scene.reset(1, spawns);
+  std::vector<AgentAction> full = {{0, {0.0f, 1.0f}}, {1, {0.0f, 1.0f}}};
+  Termination t0 = Termination::kNone, t1 = Termination::kNone;
+  float r0 = 0, r1 = 0;
+  for (int t = 0; t < 100 && (t0 == Termination::kNone || t1 == Termination::kNone); ++t) {
+    const StepResult& r = scene.step(full);
+    if (const AgentStep* a = find(r, 0); a && a->done) t0 = a->info.termination, r0 = a->reward;
+    if (const AgentStep* a = find(r, 1); a && a->done) t1 = a->info.termination, r1 = a->reward;
+  }
+  EXPECT_EQ(t0, Termination::kCrash);
+  EXPECT_EQ(t1, Termination::kCrash);
+  EXPECT_EQ(r0, -10.0f);
+  EXPECT_EQ(r1, -10.0f);
+}
+
+class LeaveRoad : public ::testing::TestWithParam<std::tuple<std::string, float>> {};
+
+// Full steering either way leaves the road (the yellow centre line on the left, the white
+// edge on the right) with the out-of-road penalty.
+TEST_P(LeaveRoad, HardSteeringIsOutOfRoad) {
+  const auto [scene_name, steer] = GetParam();
+  Scene scene(lone_config(scene_name));
+  const int road = test::find_road(scene.network(), "west_in");
+  ManualSpawn spawn{road, 0, 20.0, 0.0, 0.0, 5.0, -1};
+  scene.reset(2, {&spawn, 1});
+  std::vector<AgentAction> act = {{0, {steer, 0.5f}}};
+  const AgentStep* end = nullptr;
+  for (int t = 0; t < 100 && !end; ++t) {
+    const StepResult& r = scene.step(act);
+    if (const AgentStep* a = find(r, 0); a && a->done) end = a;
+  }
+  ASSERT_NE(end, nullptr);
+  EXPECT_EQ(end->info.termination, Termination::kOutOfRoad);
+  EXPECT_EQ(end->reward, -10.0f);
+  // It left sideways, not by driving off the end of the arm.
+  EXPECT_LT(end->info.x, 40.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothWays, LeaveRoad,
+                         ::testing::Combine(::testing::Values("roundabout", "intersection"),
+                                            ::testing::Values(1.0f, -1.0f)));
+
+TEST(SceneBehaviour, PositiveSteeringTurnsLeft) {
+  Scene scene(lone_config("roundabout"));
+  ManualSpawn spawn{test::find_road(scene.network(), "west_in"), 1, 10.0, 0.0, 0.0, 8.0, -1};
+  scene.reset(3, {&spawn, 1});
+  std::vector<AgentAction> act = {{0, {0.3f, 0.2f}}};
+  for (int t = 0; t < 5; ++t) scene.step(act);
+  EXPECT_GT(scene.last().agents[0].info.heading, 0.05);
+  // Steering observation reflects the applied angle: 0.3 * 40 degrees -> (0.3 + 1) / 2.
+  EXPECT_NEAR(scene.last().agents[0].obs[4], 0.65, 1e-3);
+}
+
+class ReachDestination : public ::testing::TestWithParam<std::string> {};
+
+// A vehicle driven along its route by the lane follower reaches each destination and gets +10;
+// its dense rewards along the way are positive (progress + speed).
+TEST_P(ReachDestination, FollowerSucceedsToEveryArm) {
+  Scene scene(lone_config(GetParam()));
+  const RoadNetwork& net = scene.network();
+  RouteFollower follower(30.0);
+  const int west_in = test::find_road(net, "west_in");
+  for (int lane : {0, 1})
+    for (int dest : net.destination_roads()) {
+      // The intersection's inner U-turn lane has a 1.75 m radius, tighter than a car can turn
+      // (wheelbase 2.47 m, 40 degrees of steering): a U-turn is made from the outer lane.
+      if (GetParam() == "intersection" && lane == 0 && net.road(dest).arm == net.road(west_in).arm)
+        continue;
+      ManualSpawn spawn{west_in, lane, 8.0, 0.0, 0.0, 0.0, dest};
+      scene.reset(4, {&spawn, 1});
+      std::vector<AgentAction> act;
+      const AgentStep* end = nullptr;
+      double dense_sum = 0.0;
+      int t = 0;
+      for (; t < 1000 && !end; ++t) {
+        follower.act_all(scene, act);
+        const StepResult& r = scene.step(act);
+        const AgentStep* a = find(r, 0);
+        ASSERT_NE(a, nullptr);
+        if (a->done)
+          end = a;
+        else
+          dense_sum += a->reward;
+      }
+      ASSERT_NE(end, nullptr) << "no end for destination " << net.road(dest).name;
+      EXPECT_EQ(end->info.termination, Termination::kSuccess)
+          << net.road(dest).name << " from lane " << lane << " ended as "
+          << termination_name(end->info.termination);
+      EXPECT_EQ(end->reward, 10.0f);
+      EXPECT_DOUBLE_EQ(end->info.route_progress, 1.0);
+      EXPECT_GT(dense_sum, 0.5 * (t - 40));  // ~0.87 per step at 30 km/h, less while accelerating
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothScenes, ReachDestination,
+                         ::testing::Values("roundabout", "intersection"));
+
+TEST(SceneBehaviour, LidarOfHandPlacedVehiclesMatchesBruteForce) {
+  SceneConfig c = lone_config("intersection");
+  Scene scene(c);
+  const RoadNetwork& net = scene.network();
+  std::vector<ManualSpawn> spawns;
+  const char* roads[] = {"west_in", "south_in", "east_in", "north_in", "west_out"};
+  for (int k = 0; k < 5; ++k)
+    for (double s : {20.0, 45.0, 56.0})
+      spawns.push_back({test::find_road(net, roads[k]), k % 2, s, 0.3, 0.1 * k, 0.0,
+                        k == 4 ? test::find_road(net, roads[k]) : -1});
+  const StepResult& r = scene.reset(6, spawns);
+  std::vector<VehicleView> vs;
+  scene.vehicles(vs);
+  ASSERT_EQ(vs.size(), spawns.size());
+  for (const auto& a : r.agents) {
+    const auto ref =
+        test::brute_force_lidar({a.info.x, a.info.y}, a.info.heading, 72, 40.0, vs, a.id);
+    int hits = 0;
+    for (int i = 0; i < 72; ++i) {
+      ASSERT_NEAR(a.obs[19 + i], ref[i], 1e-5) << "agent " << a.id << " ray " << i;
+      hits += ref[i] < 1.0;
+    }
+    EXPECT_GT(hits, 0);
+  }
+}
+
+TEST(SceneBehaviour, BadActionsAndIds) {
+  Scene scene(lone_config("roundabout"));
+  scene.reset(1);
+  std::vector<AgentAction> bad = {{0, {std::nanf(""), INFINITY}}};
+  const StepResult& r = scene.step(bad);
+  for (const auto& a : r.agents)
+    for (int k = 0; k < r.obs_dim; ++k) ASSERT_TRUE(std::isfinite(a.obs[k]));
+  std::vector<AgentAction> unknown = {{12345, {0, 0}}};
+  EXPECT_THROW(scene.step(unknown), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace copo::sim

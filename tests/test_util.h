@@ -1,0 +1,56 @@
+#pragma once
+// Helpers shared by the simulator tests.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/vec2.h"
+#include "sim/scene.h"
+
+namespace copo::test {
+
+// Independent lidar reference: intersects each ray with the four edges of every rectangle.
+inline double ray_rectangle_distance(Vec2 o, Vec2 d, const sim::VehicleView& v) {
+  const Vec2 u = unit_vector(v.heading), n = u.left_normal();
+  const Vec2 c{v.x, v.y};
+  const double hl = 0.5 * v.length, hw = 0.5 * v.width;
+  const Vec2 corners[4] = {c + u * hl + n * hw, c - u * hl + n * hw, c - u * hl - n * hw,
+                           c + u * hl - n * hw};
+  // Inside: distance 0.
+  const Vec2 rel = o - c;
+  if (std::abs(rel.dot(u)) <= hl && std::abs(rel.dot(n)) <= hw) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const Vec2 p = corners[k], e = corners[(k + 1) % 4] - corners[k];
+    const double den = d.cross(e);
+    if (std::abs(den) < 1e-15) continue;
+    const Vec2 w = p - o;
+    const double t = w.cross(e) / den;
+    const double s = w.cross(d) / den;
+    if (t >= 0 && s >= -1e-12 && s <= 1 + 1e-12) best = std::min(best, t);
+  }
+  return best;
+}
+
+inline std::vector<double> brute_force_lidar(Vec2 o, double heading, int rays, double range,
+                                             const std::vector<sim::VehicleView>& vehicles,
+                                             sim::AgentId skip) {
+  std::vector<double> out(rays, 1.0);
+  for (int i = 0; i < rays; ++i) {
+    const Vec2 d = unit_vector(heading - i * 2.0 * kPi / rays);
+    for (const auto& v : vehicles) {
+      if (v.id == skip) continue;
+      const double t = ray_rectangle_distance(o, d, v);
+      if (t < range) out[i] = std::min(out[i], t / range);
+    }
+  }
+  return out;
+}
+
+inline int find_road(const sim::RoadNetwork& net, const std::string& name) {
+  for (const auto& r : net.roads())
+    if (r.name == name) return r.id;
+  return -1;
+}
+
+}  // namespace copo::test
