@@ -372,8 +372,15 @@ bool Scene::slot_free(const SpawnSlot& slot) const {
 }
 
 void Scene::respawn() {
+  // The population is capped at num_agents vehicles in the world (alive plus obstacles), as
+  // the reference simulator's fixed vehicle pool does: a new agent needs a free vehicle and a
+  // free upstream slot.
+  int in_world = 0;
+  for (const AgentState& a : agents_) in_world += a.phase != AgentPhase::kGone;
   for (const SpawnSlot& slot : network_->spawn_slots()) {
+    if (in_world >= config_.num_agents) return;
     if (slot.index != 0 || !slot_free(slot)) continue;
+    ++in_world;
     const double ds = rng_.uniform(-1.0, 1.0);
     const double dl = rng_.uniform(-0.25, 0.25);
     spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1);

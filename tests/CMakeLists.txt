@@ -12,3 +12,6 @@ include(GoogleTest)
 gtest_discover_tests(copo_sim_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(bench)
+
+add_test(NAME tools_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_smoke_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(tools_smoke PROPERTIES TIMEOUT 120)

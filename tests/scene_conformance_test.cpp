@@ -101,6 +101,9 @@ TEST_P(SceneConformance, RespawnsWithFreshIds) {
   for (int t = 0; t < 300 && !r->episode_done; ++t) {
     random_actions(*r, rng, actions);
     r = &scene.step(actions);
+    std::vector<VehicleView> in_world;
+    scene.vehicles(in_world);
+    ASSERT_LE(static_cast<int>(in_world.size()), scene.config().num_agents);
     for (const auto& a : r->agents) {
       if (a.spawned) {
         EXPECT_TRUE(seen.insert(a.id).second) << "id " << a.id << " reused";
@@ -119,6 +122,10 @@ TEST_P(SceneConformance, RespawnsWithFreshIds) {
     }
   }
   EXPECT_GT(respawned, 10);
+  // Respawning never takes the world past num_agents vehicles (alive plus obstacles).
+  std::vector<VehicleView> vs;
+  scene.vehicles(vs);
+  EXPECT_LE(static_cast<int>(vs.size()), scene.config().num_agents);
   EXPECT_GT(static_cast<int>(ended.size()), 10);
 }
 

@@ -20,7 +20,8 @@ struct View {
 
 // Distinct colours from the golden-angle walk around the hue circle.
 void agent_colour(int id, double& r, double& g, double& b) {
-  const double h = std::fmod(id * 0.618033988749895, 1.0) * 6.0;
+  // Hues near red are left out: red marks obstacles.
+  const double h = (0.08 + 0.84 * std::fmod(id * 0.618033988749895, 1.0)) * 6.0;
   const double s = 0.65, v = 0.85;
   const int i = static_cast<int>(h);
   const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs, and nothing else. Idempotent: when all are
+# present it does nothing; otherwise it runs `apt-get update` once and installs what is missing.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config       # toolchain
+  libbullet-dev                   # vehicle physics
+  libeigen3-dev                   # linear algebra
+  libspdlog-dev                   # logging
+  libcli11-dev                    # command-line flags
+  libcairo2-dev                   # top-down pictures (PNG)
+  libgtest-dev libbenchmark-dev   # tests and benchmarks
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "bootstrap: missing packages (${missing[*]}) and not root; install them or run as root" >&2
+    exit 1
+  fi
+fi
+echo "bootstrap: installing ${missing[*]}" >&2
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

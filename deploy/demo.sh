@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The main job until training exists: builds, renders the Roundabout after 200 steps of the lane
+# follower, and benchmarks the Roundabout simulator (JSON on stdout).
+# Usage: deploy/demo.sh [--scene NAME] [--out DIR]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+SCENE=roundabout
+OUT="$ROOT/runs/demo"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --scene) SCENE="$2"; shift 2 ;;
+    --out) OUT="$2"; shift 2 ;;
+    -h|--help) sed -n '2,4p' "$0"; exit 0 ;;
+    *) echo "demo.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+bash "$ROOT/deploy/build.sh"
+mkdir -p "$OUT"
+"$BUILD/sim/render/copo_render" --scene "$SCENE" --steps 200 --out "$OUT/$SCENE.png"
+"$BUILD/tests/bench/copo_sim_bench" --scene "$SCENE" --steps 2000 --json | tee "$OUT/$SCENE-bench.json"
+echo "picture: $OUT/$SCENE.png" >&2
