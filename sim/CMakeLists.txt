@@ -4,6 +4,10 @@ add_library(copo_sim STATIC
   road_network.cpp
   roundabout.cpp
   intersection.cpp
+  corridor.cpp
+  bottleneck.cpp
+  tollgate.cpp
+  line_detector.cpp
   scene_catalog.cpp
   scene_config.cpp
   physics_world.cpp

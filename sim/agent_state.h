@@ -48,6 +48,8 @@ struct AgentState {
   bool spawned_now = false;  // spawned in the current step: reward 0
   bool crashed = false;      // a contact with another vehicle in this step's substeps
   float reward = 0.0f;
+  int toll_steps = -1;  // env steps seen inside the toll block (-1: not entered yet)
+  bool in_toll_block = false;
   double route_length = 0;  // sum of lane-0 lengths of the route's roads
   double progress = 0;      // fraction of route_length covered
 

@@ -14,6 +14,11 @@ Lane Lane::straight(Vec2 start, double heading, double length, double width) {
   return lane;
 }
 
+Lane Lane::straight_between(Vec2 start, Vec2 end, double width) {
+  const Vec2 d = end - start;
+  return straight(start, std::atan2(d.y, d.x), d.norm(), width);
+}
+
 Lane Lane::arc(Vec2 center, double radius, double start_phase, double sweep, int turn,
                double width) {
   Lane lane;

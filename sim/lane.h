@@ -21,6 +21,7 @@ struct LaneCoord {
 class Lane {
  public:
   static Lane straight(Vec2 start, double heading, double length, double width);
+  static Lane straight_between(Vec2 start, Vec2 end, double width);
   // `turn` = +1 for a left (counter-clockwise) arc, -1 for a right (clockwise) arc.
   static Lane arc(Vec2 center, double radius, double start_phase, double sweep, int turn,
                   double width);

@@ -47,6 +47,8 @@ struct PhysicsWorld::Impl {
   btVector3 inertia;
   btRaycastVehicle::btVehicleTuning tuning;
   std::vector<Vehicle> vehicles;
+  std::vector<std::unique_ptr<btBoxShape>> static_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> static_bodies;
   std::vector<int> free_handles;  // LIFO so that handle reuse is deterministic
   int live = 0;
 
@@ -69,6 +71,7 @@ struct PhysicsWorld::Impl {
   }
   ~Impl() {
     for (Vehicle& v : vehicles) release(v);
+    for (auto& b : static_bodies) world.removeRigidBody(b.get());
   }
   void release(Vehicle& v) {
     if (!v.in_use) return;
@@ -172,6 +175,23 @@ void PhysicsWorld::freeze_vehicle(int handle) {
 }
 
 bool PhysicsWorld::is_frozen(int handle) const { return impl_->at(handle).frozen; }
+
+void PhysicsWorld::add_static_box(double x, double y, double heading, double length, double width,
+                                  double height) {
+  Impl& m = *impl_;
+  auto shape = std::make_unique<btBoxShape>(btVector3(0.5 * length, 0.5 * width, 0.5 * height));
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(btVector3(x, y, 0.5 * height));
+  t.setRotation(btQuaternion(btVector3(0, 0, 1), heading));
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+  info.m_startWorldTransform = t;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setUserIndex(-1 - static_cast<int>(m.static_bodies.size()));
+  m.world.addRigidBody(body.get());
+  m.static_shapes.push_back(std::move(shape));
+  m.static_bodies.push_back(std::move(body));
+}
 
 void PhysicsWorld::set_control(int handle, const VehicleControl& c) {
   Vehicle& v = impl_->at(handle);

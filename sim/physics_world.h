@@ -39,6 +39,11 @@ class PhysicsWorld {
   void freeze_vehicle(int handle);
   bool is_frozen(int handle) const;
 
+  // A static box (toll booth) standing on the ground; contacts with it are reported with the
+  // handle -1 - index.
+  void add_static_box(double x, double y, double heading, double length, double width,
+                      double height);
+
   void set_control(int handle, const VehicleControl& control);
   // One Bullet step of dt seconds; afterwards contacts() lists the touching vehicle pairs.
   void substep(double dt);

@@ -15,6 +15,11 @@ int RoadNetwork::add_road(Road road) {
   return roads_.back().id;
 }
 
+Road& RoadNetwork::mutable_road(int id) {
+  if (finalized_) throw std::logic_error("RoadNetwork::mutable_road after finalize");
+  return roads_.at(id);
+}
+
 void RoadNetwork::connect(int from, int to) {
   roads_.at(from).next.push_back(to);
   roads_.at(to).prev.push_back(from);
@@ -63,6 +68,10 @@ void RoadNetwork::finalize() {
       std::reverse(path.begin(), path.end());
     }
   }
+  reachable_.assign(n, {});
+  for (int src = 0; src < n; ++src)
+    for (int dst : destination_roads_)
+      if (!route(src, dst).empty()) reachable_[src].push_back(dst);
   finalized_ = true;
 }
 

@@ -13,14 +13,21 @@ namespace copo::sim {
 struct Road {
   int id = -1;
   std::string name;
-  std::vector<Lane> lanes;  // all lanes of a road have the same length on straights
-  std::vector<int> next;    // lane i continues on lane i of each successor road
+  std::vector<Lane> lanes;
+  // Lane i continues on lane min(i, n - 1) of each successor road with n lanes; a road that
+  // widens fans all its lanes out of the predecessor's last lane (successor_lane()).
+  std::vector<int> next;
   std::vector<int> prev;
   bool spawn = false;           // inbound entry road: agents spawn here
   bool destination = false;     // outbound exit road: agents may be sent here
   bool sidewalk_right = false;  // a 3 m sidewalk beyond the right edge (drawn; it is off-road)
   int arm = -1;                 // index of the arm an entry/exit road belongs to
+  bool toll_block = false;      // Tollgate: the booth section with its speed limit and wait
+  bool fan = false;             // lanes converge or diverge (widening / narrowing sections)
 };
+
+// The lane of road `to` that lane `lane` of a road with `from_lanes` lanes continues on.
+inline int successor_lane(int lane, int to_lanes) { return lane < to_lanes ? lane : to_lanes - 1; }
 
 struct SpawnSlot {
   int road = -1;
@@ -56,6 +63,8 @@ class RoadNetwork {
 
   const std::string& name() const { return name_; }
   const Road& road(int id) const { return roads_[id]; }
+  // Builders set flags on roads they added; not available after finalize().
+  Road& mutable_road(int id);
   int num_roads() const { return static_cast<int>(roads_.size()); }
   std::span<const Road> roads() const { return roads_; }
   std::span<const int> spawn_roads() const { return spawn_roads_; }
@@ -65,6 +74,8 @@ class RoadNetwork {
 
   // Fewest-roads route from `from` to `to`, both included; empty when unreachable.
   const std::vector<int>& route(int from, int to) const { return routes_[from * num_roads() + to]; }
+  // Destination roads reachable from `road` (where an agent spawned there may be sent).
+  const std::vector<int>& reachable_destinations(int road) const { return reachable_[road]; }
 
   // The lane of `road` that contains p (centre of the lane nearest first), or an invalid ref.
   LaneRef locate_on_road(int road, Vec2 p) const;
@@ -80,6 +91,7 @@ class RoadNetwork {
   std::vector<int> destination_roads_;
   std::vector<SpawnSlot> slots_;
   std::vector<std::vector<int>> routes_;
+  std::vector<std::vector<int>> reachable_;
   bool finalized_ = false;
 };
 

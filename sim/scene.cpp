@@ -28,10 +28,17 @@ const char* termination_name(Termination t) {
 
 Scene::Scene(const SceneConfig& config)
     : config_(resolve_scene_config(config)),
-      network_(scene_spec(config_.scene).network),
+      spec_(scene_spec(config_.scene)),
+      network_(spec_.network),
       lidar_(config_.lidar_rays, config_.lidar_range),
       rng_(config_.seed) {
-  obs_dim_ = 9 + 10 + config_.lidar_rays;
+  obs_dim_ = spec_.observation.dim(config_.lidar_rays);
+  if (spec_.observation.side_rays > 0)
+    side_detector_ = std::make_unique<LineDetector>(*network_, true);
+  if (spec_.observation.lane_line_rays > 0)
+    lane_line_detector_ = std::make_unique<LineDetector>(*network_, false);
+  for (const StaticBox& b : spec_.static_boxes)
+    static_obstacles_.push_back(Obstacle::box(b.x, b.y, b.heading, b.length, b.width));
   for (const Road& r : network_->roads()) {
     const Lane& lane0 = r.lanes[0];
     const double n = static_cast<double>(r.lanes.size());
@@ -57,6 +64,8 @@ void Scene::clear_world() {
   // episode depends only on its seed and actions.
   physics_.reset();
   physics_ = std::make_unique<PhysicsWorld>(VehicleParams{});
+  for (const StaticBox& b : spec_.static_boxes)
+    physics_->add_static_box(b.x, b.y, b.heading, b.length, b.width, b.height);
   episode_step_ = 0;
   next_id_ = 0;
   result_.episode_done = false;
@@ -103,7 +112,9 @@ AgentState& Scene::spawn(int road, int lane, double s, double l, double heading_
   const Vec2 p = ln.position(s, l);
   const double h = ln.heading_at(s) + heading_offset;
   if (destination < 0) {
-    const auto dests = net.destination_roads();
+    const std::vector<int>& dests = net.reachable_destinations(road);
+    if (dests.empty())
+      throw std::invalid_argument("no destination reachable from road " + net.road(road).name);
     destination = dests[rng_.uniform_int(dests.size())];
   }
   const std::vector<int>& route = net.route(road, destination);
@@ -295,7 +306,11 @@ void Scene::update_localization(AgentState& a) {
 
 bool Scene::touches_continuous_line(const AgentState& a) const {
   const Lane& lane = network_->road(a.road).lanes[a.lane];
-  const bool left = is_continuous(lane.left_line), right = is_continuous(lane.right_line);
+  auto counts = [&](LineType t) {
+    return t == LineType::kContinuousYellow ||
+           (t == LineType::kContinuousWhite && spec_.white_line_out_of_road);
+  };
+  const bool left = counts(lane.left_line), right = counts(lane.right_line);
   if (!left && !right) return false;
   const VehicleParams& p = physics_->params();
   const Vec2 u = unit_vector(a.heading), n = u.left_normal();
@@ -318,11 +333,22 @@ void Scene::compute_reward_and_termination(AgentState& a) {
   const RoadNetwork& net = *network_;
   const std::vector<int>& route = *a.route;
   const Vec2 p{a.x, a.y}, last{a.last_x, a.last_y};
+  // Toll block: count the steps inside; leaving it before the wait is over is out of road.
+  bool left_toll_early = false;
+  if (spec_.toll.enabled) {
+    const bool inside = a.on_route && net.road(a.road).toll_block;
+    if (inside) {
+      a.toll_steps = a.toll_steps < 0 ? 1 : a.toll_steps + 1;
+    } else if (a.in_toll_block) {
+      left_toll_early = a.toll_steps < spec_.toll.wait_steps;
+    }
+    a.in_toll_block = inside;
+  }
   Termination t = Termination::kNone;
   const bool at_destination = a.on_route && a.route_pos + 1 == static_cast<int>(route.size());
   if (at_destination && a.coord.s >= net.road(a.road).lanes[a.lane].length() - 5.0) {
     t = Termination::kSuccess;
-  } else if (a.road < 0 || touches_continuous_line(a)) {
+  } else if (a.road < 0 || left_toll_early || touches_continuous_line(a)) {
     t = Termination::kOutOfRoad;
   } else if (a.crashed) {
     t = Termination::kCrash;
@@ -346,9 +372,14 @@ void Scene::compute_reward_and_termination(AgentState& a) {
       a.reward = static_cast<float>(-rc.out_of_road_penalty);
       break;
     default:
-      a.reward =
-          static_cast<float>(rc.progress_weight * (s_now - s_last) +
-                             rc.speed_weight * a.speed_kmh / physics_->params().max_speed_kmh);
+      if (a.in_toll_block && a.speed_kmh > spec_.toll.speed_limit_kmh) {
+        a.reward = static_cast<float>(-spec_.toll.overspeed_weight * a.speed_kmh /
+                                      physics_->params().max_speed_kmh);
+      } else {
+        a.reward =
+            static_cast<float>(rc.progress_weight * (s_now - s_last) +
+                               rc.speed_weight * a.speed_kmh / physics_->params().max_speed_kmh);
+      }
   }
   double done_length = 0.0;
   for (int k = 0; k < a.route_pos; ++k) done_length += net.road(route[k]).lanes[0].length();
@@ -389,7 +420,8 @@ void Scene::respawn() {
 }
 
 void Scene::build_obstacles() {
-  obstacles_.clear();
+  // Static boxes (booths) first, then every vehicle body.
+  obstacles_.assign(static_obstacles_.begin(), static_obstacles_.end());
   obstacle_of_agent_.assign(agents_.size(), -1);
   const VehicleParams& p = physics_->params();
   for (size_t i = 0; i < agents_.size(); ++i) {

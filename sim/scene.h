@@ -9,6 +9,7 @@
 #include "common/random.h"
 #include "sim/agent_state.h"
 #include "sim/lidar.h"
+#include "sim/line_detector.h"
 #include "sim/physics_world.h"
 #include "sim/scene_catalog.h"
 #include "sim/scene_config.h"
@@ -83,7 +84,12 @@ class Scene {
 
   const StepResult& last() const { return result_; }
   int obs_dim() const { return obs_dim_; }
+  // Index of the first lidar value in an observation.
+  int lidar_offset() const {
+    return obs_dim_ - lidar_.num_rays() - (spec_.observation.toll_flags ? 2 : 0);
+  }
   const SceneConfig& config() const { return config_; }
+  const SceneSpec& spec() const { return spec_; }
   const RoadNetwork& network() const { return *network_; }
   int episode_step() const { return episode_step_; }
   bool episode_done() const { return result_.episode_done; }
@@ -119,7 +125,11 @@ class Scene {
   void finish_result();
 
   SceneConfig config_;
+  SceneSpec spec_;
   std::shared_ptr<const RoadNetwork> network_;
+  std::unique_ptr<LineDetector> side_detector_;       // continuous lines
+  std::unique_ptr<LineDetector> lane_line_detector_;  // all lines
+  std::vector<Obstacle> static_obstacles_;
   std::unique_ptr<PhysicsWorld> physics_;
   Lidar lidar_;
   Rng rng_;

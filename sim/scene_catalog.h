@@ -9,11 +9,43 @@
 
 namespace copo::sim {
 
+// Which values make up a scene's observation (sim.md section 3). The default is 91 values:
+// 2 road-edge distances, 6 ego values, the lateral position, 10 navigation values, the lidar.
+struct ObservationLayout {
+  int side_rays = 0;  // > 0: a side detector (continuous lines) replaces the edge distances
+  double side_range = 0.0;
+  int lane_line_rays = 0;  // > 0: a lane-line detector replaces the lateral position
+  double lane_line_range = 0.0;
+  bool navigation = true;
+  bool toll_flags = false;  // [inside the toll block, waited long enough]
+  int dim(int lidar_rays) const {
+    return (side_rays > 0 ? side_rays : 2) + 6 + (lane_line_rays > 0 ? lane_line_rays : 1) +
+           (navigation ? 10 : 0) + lidar_rays + (toll_flags ? 2 : 0);
+  }
+};
+
+// A static obstacle of the scene (toll booths): seen by the lidar, a crash when touched.
+struct StaticBox {
+  double x = 0, y = 0, heading = 0, length = 0, width = 0, height = 0;
+};
+
+struct TollRules {
+  bool enabled = false;
+  int wait_steps = 30;           // leaving the block earlier is out of road
+  double speed_limit_kmh = 3.0;  // above it inside the block the dense reward is a penalty
+  double overspeed_weight = 0.5;
+};
+
 struct SceneSpec {
   std::string name;
   int default_agents = 0;
   double lidar_range = 40.0;
   std::shared_ptr<const RoadNetwork> network;
+  ObservationLayout observation;
+  bool white_line_out_of_road = true;  // touching a continuous white line ends the agent
+  double speed_reward_weight = 0.1;    // default of reward.speed_weight
+  TollRules toll;
+  std::vector<StaticBox> static_boxes;
 };
 
 // Names accepted by scene_spec().
@@ -24,6 +56,31 @@ SceneSpec scene_spec(const std::string& name);
 
 std::shared_ptr<const RoadNetwork> build_roundabout();
 std::shared_ptr<const RoadNetwork> build_intersection();
+std::shared_ptr<const RoadNetwork> build_bottleneck();
+std::shared_ptr<const RoadNetwork> build_tollgate();
+std::vector<StaticBox> tollgate_booths(const RoadNetwork& tollgate);
+
+// Builds one direction of a straight multi-lane corridor along x, section by section, for the
+// Bottleneck and the Tollgate. Lane k sits at lateral slot k (0 next to the centre line
+// y = -1.75); a section may move each lane from one slot to another (fans).
+class CorridorBuilder {
+ public:
+  CorridorBuilder(RoadNetwork& net, int direction, const std::string& prefix, double total_length)
+      : net_(net), dir_(direction), prefix_(prefix), total_(total_length) {}
+  // Adds a road from x0 to x1 (in the direction's own distance along the corridor) whose lane k
+  // runs from slot start_slot[k] to slot end_slot[k]. Connects it after the previous section.
+  int section(const std::string& name, double from, double to,
+              const std::vector<double>& start_slot, const std::vector<double>& end_slot,
+              LineType left, LineType between, LineType right);
+
+ private:
+  Vec2 point(double along, double slot) const;
+  RoadNetwork& net_;
+  int dir_;
+  std::string prefix_;
+  double total_;
+  int last_ = -1;
+};
 
 inline constexpr double kLaneWidth = 3.5;
 

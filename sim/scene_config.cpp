@@ -32,6 +32,7 @@ SceneConfig resolve_scene_config(const SceneConfig& in) {
   const SceneSpec spec = scene_spec(c.scene);  // throws on an unknown name
   if (c.num_agents == -1) c.num_agents = spec.default_agents;
   if (c.lidar_range == -1) c.lidar_range = spec.lidar_range;
+  if (c.reward.speed_weight == -1) c.reward.speed_weight = spec.speed_reward_weight;
   const int capacity = spec.network->spawn_capacity();
   require(c.num_agents >= 1, "num_agents",
           "must be at least 1 (got " + std::to_string(c.num_agents) + ")");

@@ -7,7 +7,8 @@ namespace copo::sim {
 
 struct RewardConfig {
   double progress_weight = 1.0;  // per metre of progress along the reference lane
-  double speed_weight = 0.1;     // times v_kmh / max_speed
+  double speed_weight = -1;      // times v_kmh / max_speed; -1: the scene's default (0.1,
+                                 // 0 in the Tollgate)
   double success_reward = 10.0;
   double crash_penalty = 10.0;        // subtracted on a crash
   double out_of_road_penalty = 10.0;  // subtracted when leaving the road

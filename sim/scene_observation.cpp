@@ -44,41 +44,64 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
   const int n = static_cast<int>(road.lanes.size());
   const double w = ref.width();
 
-  // Ego state.
-  const double to_left = 0.5 * w + ref_index * w - lc.l;
-  const double to_right = 0.5 * w + (n - 1 - ref_index) * w + lc.l;
-  out[0] = unit(to_left / kEdgeNorm);
-  out[1] = unit(to_right / kEdgeNorm);
+  const ObservationLayout& layout = spec_.observation;
+  float* o = out;
+
+  // Ego state: road edges (or the side detector), 6 dynamic values, lateral position (or the
+  // lane-line detector).
+  if (layout.side_rays > 0) {
+    side_detector_->scan(a.x, a.y, a.heading, layout.side_rays, layout.side_range, o);
+    o += layout.side_rays;
+  } else {
+    const double to_left = 0.5 * w + ref_index * w - lc.l;
+    const double to_right = 0.5 * w + (n - 1 - ref_index) * w + lc.l;
+    *o++ = unit(to_left / kEdgeNorm);
+    *o++ = unit(to_right / kEdgeNorm);
+  }
   // Alignment with the lane's right-hand normal: 0.5 when driving along the lane.
   const double lane_heading = ref.heading_at(std::clamp(lc.s, 0.0, ref.length()));
-  out[2] = unit(std::cos(a.heading - (lane_heading - 0.5 * kPi)) * 0.5 + 0.5);
-  out[3] = unit((a.speed_kmh + 1.0) / (vp.max_speed_kmh + 1.0));
+  *o++ = unit(std::cos(a.heading - (lane_heading - 0.5 * kPi)) * 0.5 + 0.5);
+  *o++ = unit((a.speed_kmh + 1.0) / (vp.max_speed_kmh + 1.0));
   // The original divides a value in [-1, 1] by 60 (a quirk); we normalise the real angle.
-  out[4] = unit((a.steering / (vp.max_steer_deg * kDegToRad) + 1.0) * 0.5);
-  out[5] = unit((a.last_action[0] + 1.0) * 0.5);
-  out[6] = unit((a.last_action[1] + 1.0) * 0.5);
-  out[7] = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);
-  out[8] = unit((lc.l * 2.0 / 4.5 + 1.0) * 0.5);
-
-  // Navigation: the centre of the current route road's end and of the next road's end.
-  const Vec2 fwd = unit_vector(a.heading);
-  const Vec2 right{fwd.y, -fwd.x};
-  const int next_road =
-      a.route_pos + 1 < static_cast<int>(route.size()) ? route[a.route_pos + 1] : road_id;
-  const int checkpoints[2] = {road_id, next_road};
-  for (int c = 0; c < 2; ++c) {
-    Vec2 d = road_checkpoint_[checkpoints[c]] - p;
-    const double dn = d.norm();
-    if (dn > kNaviDistance) d = d * (kNaviDistance / dn);
-    float* o = out + 9 + 5 * c;
-    o[0] = unit((d.dot(fwd) / kNaviDistance + 1.0) * 0.5);
-    o[1] = unit((d.dot(right) / kNaviDistance + 1.0) * 0.5);
-    const Road& r = net.road(checkpoints[c]);
-    lane_shape(c == 0 ? ref : r.lanes[0], static_cast<int>(r.lanes.size()), o + 2);
+  *o++ = unit((a.steering / (vp.max_steer_deg * kDegToRad) + 1.0) * 0.5);
+  *o++ = unit((a.last_action[0] + 1.0) * 0.5);
+  *o++ = unit((a.last_action[1] + 1.0) * 0.5);
+  *o++ = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);
+  if (layout.lane_line_rays > 0) {
+    lane_line_detector_->scan(a.x, a.y, a.heading, layout.lane_line_rays, layout.lane_line_range,
+                              o);
+    o += layout.lane_line_rays;
+  } else {
+    *o++ = unit((lc.l * 2.0 / 4.5 + 1.0) * 0.5);
   }
 
-  // Lidar over every vehicle body in the world (alive and obstacles) but the ego.
-  lidar_.scan(a.x, a.y, a.heading, obstacles_, self_obstacle, out + 19);
+  // Navigation: the centre of the current route road's end and of the next road's end.
+  if (layout.navigation) {
+    const Vec2 fwd = unit_vector(a.heading);
+    const Vec2 right{fwd.y, -fwd.x};
+    const int next_road =
+        a.route_pos + 1 < static_cast<int>(route.size()) ? route[a.route_pos + 1] : road_id;
+    const int checkpoints[2] = {road_id, next_road};
+    for (int c = 0; c < 2; ++c) {
+      Vec2 d = road_checkpoint_[checkpoints[c]] - p;
+      const double dn = d.norm();
+      if (dn > kNaviDistance) d = d * (kNaviDistance / dn);
+      o[0] = unit((d.dot(fwd) / kNaviDistance + 1.0) * 0.5);
+      o[1] = unit((d.dot(right) / kNaviDistance + 1.0) * 0.5);
+      const Road& r = net.road(checkpoints[c]);
+      lane_shape(c == 0 ? ref : r.lanes[0], static_cast<int>(r.lanes.size()), o + 2);
+      o += 5;
+    }
+  }
+
+  // Lidar over every body in the world (booths, alive vehicles, obstacles) but the ego.
+  lidar_.scan(a.x, a.y, a.heading, obstacles_, self_obstacle, o);
+  o += lidar_.num_rays();
+
+  if (layout.toll_flags) {
+    *o++ = a.in_toll_block ? 1.0f : 0.0f;
+    *o++ = a.toll_steps >= spec_.toll.wait_steps ? 1.0f : 0.0f;
+  }
 }
 
 }  // namespace copo::sim

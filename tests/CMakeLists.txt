@@ -4,6 +4,7 @@ add_executable(copo_sim_tests
   lidar_test.cpp
   scene_conformance_test.cpp
   scene_behaviour_test.cpp
+  corridor_scenes_test.cpp
   config_test.cpp
   random_test.cpp
 )

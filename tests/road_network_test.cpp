@@ -19,10 +19,10 @@ TEST_P(NetworkTest, ConnectionsAreContinuous) {
   for (const Road& r : net->roads()) {
     for (int next : r.next) {
       const Road& n = net->road(next);
-      ASSERT_EQ(r.lanes.size(), n.lanes.size()) << r.name << " -> " << n.name;
       for (size_t i = 0; i < r.lanes.size(); ++i) {
         const Lane& a = r.lanes[i];
-        const Lane& b = n.lanes[i];
+        const Lane& b =
+            n.lanes[successor_lane(static_cast<int>(i), static_cast<int>(n.lanes.size()))];
         EXPECT_LT((a.end() - b.start()).norm(), 1e-6)
             << r.name << " -> " << n.name << " lane " << i;
         EXPECT_NEAR(wrap_angle(a.heading_at(a.length()) - b.heading_at(0)), 0.0, 1e-9)
@@ -31,11 +31,22 @@ TEST_P(NetworkTest, ConnectionsAreContinuous) {
       }
     }
   }
-  EXPECT_GT(joints, 20);
+  EXPECT_GT(joints, 10);
+  // No dangling lane: every lane of a road with predecessors starts where one of them ends.
+  for (const Road& r : net->roads()) {
+    if (r.prev.empty()) continue;
+    for (const Lane& lane : r.lanes) {
+      bool fed = false;
+      for (int p : r.prev)
+        for (const Lane& pl : net->road(p).lanes) fed |= (pl.end() - lane.start()).norm() < 1e-6;
+      EXPECT_TRUE(fed) << "a lane of " << r.name << " starts where no lane ends";
+    }
+  }
 }
 
 TEST_P(NetworkTest, LanesAreParallelAtLaneWidth) {
   for (const Road& r : net->roads()) {
+    if (r.fan) continue;  // widening / narrowing roads converge by design
     for (size_t i = 1; i < r.lanes.size(); ++i) {
       for (double f : {0.0, 0.5, 1.0}) {
         const Lane& a = r.lanes[0];

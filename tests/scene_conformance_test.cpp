@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include "common/random.h"
@@ -32,7 +33,8 @@ class SceneConformance : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(SceneConformance, ResetSpawnsExactlyNumAgents) {
-  for (int n : {1, 10, 48}) {
+  const int capacity = scene_spec(GetParam()).network->spawn_capacity();
+  for (int n : {1, 10, capacity}) {
     Scene scene(config(n));
     const StepResult& r = scene.reset(3);
     EXPECT_EQ(static_cast<int>(r.agents.size()), n);
@@ -54,7 +56,14 @@ TEST_P(SceneConformance, ResetSpawnsExactlyNumAgents) {
 // Observation size and bounds, and no NaN/Inf anywhere, over 1000 random-action steps.
 TEST_P(SceneConformance, ObservationsBoundedAndFinite) {
   Scene scene(config());
-  EXPECT_EQ(scene.obs_dim(), 91);
+  const std::map<std::string, int> expected_dim = {{"roundabout", 91},
+                                                   {"intersection", 91},
+                                                   {"tollgate", 156},
+                                                   {"bottleneck", 96},
+                                                   {"parking_lot", 91}};
+  ASSERT_TRUE(expected_dim.count(GetParam()));
+  const int dim = expected_dim.at(GetParam());
+  EXPECT_EQ(scene.obs_dim(), dim);
   Rng rng(5);
   std::vector<AgentAction> actions;
   const StepResult* r = &scene.reset(5);
@@ -63,7 +72,7 @@ TEST_P(SceneConformance, ObservationsBoundedAndFinite) {
     if (r->episode_done) r = &scene.reset(100 + t);
     random_actions(*r, rng, actions);
     r = &scene.step(actions);
-    ASSERT_EQ(r->obs_dim, 91);
+    ASSERT_EQ(r->obs_dim, dim);
     for (const auto& a : r->agents) {
       ASSERT_TRUE(std::isfinite(a.reward));
       ASSERT_TRUE(std::isfinite(a.info.x) && std::isfinite(a.info.y) &&
@@ -155,11 +164,12 @@ TEST_P(SceneConformance, DeterministicForSeedAndActions) {
   EXPECT_EQ(0, std::memcmp(r1.data(), r2.data(), r1.size() * sizeof(float)));
   // A second reset with the same seed on the same object reproduces the first episode's start.
   Scene scene(config());
-  const std::vector<float> first(scene.reset(5).agents[0].obs, scene.reset(5).agents[0].obs + 91);
+  const int dim = scene.obs_dim();
+  const std::vector<float> first(scene.reset(5).agents[0].obs, scene.reset(5).agents[0].obs + dim);
   std::vector<AgentAction> none;
   for (int t = 0; t < 20; ++t) scene.step(none);
   const StepResult& again = scene.reset(5);
-  EXPECT_EQ(0, std::memcmp(first.data(), again.agents[0].obs, 91 * sizeof(float)));
+  EXPECT_EQ(0, std::memcmp(first.data(), again.agents[0].obs, dim * sizeof(float)));
 }
 
 // A crashed or out-of-road vehicle stays put for delay_done steps, other agents' lidar sees
@@ -206,12 +216,17 @@ TEST_P(SceneConformance, DeadVehiclesStayForDelayDone) {
     for (const auto& a : last.agents)
       if (a.id == 1) obs1 = &a;
     ASSERT_NE(obs1, nullptr);
-    const auto ref =
-        test::brute_force_lidar({obs1->info.x, obs1->info.y}, obs1->info.heading, 72, 40.0, vs, 1);
-    for (int i = 0; i < 72; ++i) ASSERT_NEAR(obs1->obs[19 + i], ref[i], 1e-5);
+    const double range = scene.config().lidar_range;
+    std::vector<VehicleView> bodies = vs;  // booths are bodies too
+    for (const StaticBox& b : scene.spec().static_boxes)
+      bodies.push_back(
+          {-100, b.x, b.y, b.heading, b.length, b.width, 0.0, true, Termination::kNone});
+    const auto ref = test::brute_force_lidar({obs1->info.x, obs1->info.y}, obs1->info.heading, 72,
+                                             range, bodies, 1);
+    for (int i = 0; i < 72; ++i) ASSERT_NEAR(obs1->obs[scene.lidar_offset() + i], ref[i], 1e-5);
     std::vector<VehicleView> only_dead = {dead};
     const auto ref_dead = test::brute_force_lidar({obs1->info.x, obs1->info.y}, obs1->info.heading,
-                                                  72, 40.0, only_dead, 1);
+                                                  72, range, only_dead, 1);
     EXPECT_LT(*std::min_element(ref_dead.begin(), ref_dead.end()), 1.0);
     scene.step(actions);
   }

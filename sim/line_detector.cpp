@@ -1,0 +1,98 @@
+#include "sim/line_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace copo::sim {
+namespace {
+
+void add_boundary(const Lane& lane, double l, std::vector<Vec2>& pts) {
+  pts.clear();
+  // Arcs become chords of at most 1 m (sagitta below 1 cm for radii above 12 m).
+  const int n = lane.is_arc() ? std::max(2, static_cast<int>(std::ceil(lane.length())) + 1) : 2;
+  for (int i = 0; i < n; ++i) pts.push_back(lane.position(lane.length() * i / (n - 1), l));
+}
+
+}  // namespace
+
+LineDetector::LineDetector(const RoadNetwork& net, bool continuous_only) {
+  std::vector<Vec2> pts;
+  auto wanted = [&](LineType t) {
+    return t != LineType::kNone && (!continuous_only || is_continuous(t));
+  };
+  for (const Road& r : net.roads()) {
+    for (size_t i = 0; i < r.lanes.size(); ++i) {
+      const Lane& lane = r.lanes[i];
+      const double half = 0.5 * lane.width();
+      if (i == 0 && wanted(lane.left_line)) {
+        add_boundary(lane, half, pts);
+        for (size_t k = 0; k + 1 < pts.size(); ++k) segments_.push_back({pts[k], pts[k + 1]});
+      }
+      if (wanted(lane.right_line)) {
+        add_boundary(lane, -half, pts);
+        for (size_t k = 0; k + 1 < pts.size(); ++k) segments_.push_back({pts[k], pts[k + 1]});
+      }
+    }
+  }
+  const Bounds b = net.bounds();
+  min_x_ = b.min_x - 1.0;
+  min_y_ = b.min_y - 1.0;
+  nx_ = static_cast<int>(std::ceil((b.max_x + 1.0 - min_x_) / cell_)) + 1;
+  ny_ = static_cast<int>(std::ceil((b.max_y + 1.0 - min_y_) / cell_)) + 1;
+  cells_.assign(static_cast<size_t>(nx_) * ny_, {});
+  for (int k = 0; k < static_cast<int>(segments_.size()); ++k) {
+    const Segment& s = segments_[k];
+    const int x0 =
+        std::clamp(static_cast<int>((std::min(s.a.x, s.b.x) - min_x_) / cell_), 0, nx_ - 1);
+    const int x1 =
+        std::clamp(static_cast<int>((std::max(s.a.x, s.b.x) - min_x_) / cell_), 0, nx_ - 1);
+    const int y0 =
+        std::clamp(static_cast<int>((std::min(s.a.y, s.b.y) - min_y_) / cell_), 0, ny_ - 1);
+    const int y1 =
+        std::clamp(static_cast<int>((std::max(s.a.y, s.b.y) - min_y_) / cell_), 0, ny_ - 1);
+    for (int cx = x0; cx <= x1; ++cx)
+      for (int cy = y0; cy <= y1; ++cy) cells_[cy * nx_ + cx].push_back(k);
+  }
+  stamp_.assign(segments_.size(), -1);
+}
+
+void LineDetector::scan(double x, double y, double heading, int n, double range, float* out) const {
+  std::fill(out, out + n, 1.0f);
+  ++query_;
+  const double step = 2.0 * kPi / n;
+  const Vec2 o{x, y};
+  const int x0 = std::clamp(static_cast<int>((x - range - min_x_) / cell_), 0, nx_ - 1);
+  const int x1 = std::clamp(static_cast<int>((x + range - min_x_) / cell_), 0, nx_ - 1);
+  const int y0 = std::clamp(static_cast<int>((y - range - min_y_) / cell_), 0, ny_ - 1);
+  const int y1 = std::clamp(static_cast<int>((y + range - min_y_) / cell_), 0, ny_ - 1);
+  for (int cy = y0; cy <= y1; ++cy) {
+    for (int cx = x0; cx <= x1; ++cx) {
+      for (int k : cells_[cy * nx_ + cx]) {
+        if (stamp_[k] == query_) continue;
+        stamp_[k] = query_;
+        const Segment& s = segments_[k];
+        const Vec2 a = s.a - o, b = s.b - o;
+        // Rays between the bearings of the two endpoints (the short way round) can hit it.
+        const double ba = std::atan2(a.y, a.x) - heading;
+        const double delta = wrap_angle(std::atan2(b.y, b.x) - heading - ba);
+        const double lo = ba + std::min(0.0, delta) - 1e-9, hi = ba + std::max(0.0, delta) + 1e-9;
+        const int j0 = static_cast<int>(std::ceil(-hi / step));
+        int j1 = static_cast<int>(std::floor(-lo / step));
+        if (j1 - j0 >= n) j1 = j0 + n - 1;
+        const Vec2 e = b - a;
+        for (int j = j0; j <= j1; ++j) {
+          const int i = ((j % n) + n) % n;
+          const Vec2 d = unit_vector(heading - i * step);
+          const double den = d.cross(e);
+          if (std::abs(den) < 1e-12) continue;
+          const double t = a.cross(e) / den;
+          const double u = a.cross(d) / den;
+          if (t < 0.0 || t > range || u < 0.0 || u > 1.0) continue;
+          out[i] = std::min(out[i], static_cast<float>(t / range));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace copo::sim

@@ -1,0 +1,35 @@
+#pragma once
+// Rays in the ground plane against the painted lines of a road network: the "side detector"
+// (continuous lines: road edges and centre lines) and the "lane-line detector" (all lines).
+// Same ray convention as the lidar: ray i at heading - i * 360/n degrees, value = distance /
+// range, 1 when nothing is hit. Broken lines are treated as solid (their gaps are not modelled).
+#include <vector>
+
+#include "common/vec2.h"
+#include "sim/road_network.h"
+
+namespace copo::sim {
+
+class LineDetector {
+ public:
+  // continuous_only: only continuous white and yellow lines are seen.
+  LineDetector(const RoadNetwork& network, bool continuous_only);
+
+  void scan(double x, double y, double heading, int num_rays, double range, float* out) const;
+  int num_segments() const { return static_cast<int>(segments_.size()); }
+
+ private:
+  struct Segment {
+    Vec2 a, b;
+  };
+  std::vector<Segment> segments_;
+  // Uniform grid over the network's bounds; each cell lists the segments that touch it.
+  double cell_ = 10.0;
+  double min_x_ = 0, min_y_ = 0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<int>> cells_;
+  mutable std::vector<int> stamp_;  // per segment: last query that visited it
+  mutable int query_ = 0;
+};
+
+}  // namespace copo::sim

@@ -1,0 +1,142 @@
+// Scene rules of the Tollgate and the Bottleneck.
+#include <gtest/gtest.h>
+
+#include "sim/route_follower.h"
+#include "sim/scene.h"
+#include "test_util.h"
+
+namespace copo::sim {
+namespace {
+
+SceneConfig lone(const std::string& scene) {
+  SceneConfig c;
+  c.scene = scene;
+  c.respawn = false;
+  return c;
+}
+
+const AgentStep* find(const StepResult& r, AgentId id) {
+  for (const auto& a : r.agents)
+    if (a.id == id) return &a;
+  return nullptr;
+}
+
+// Drives agent 0 along lane `lane` of the Tollgate at `speed_kmh`; when `wait` is set it stops
+// inside the toll block until the wait flag is up. Returns the agent's last step.
+AgentStep drive_tollgate(int lane, double speed_kmh, bool wait, std::vector<float>* block_rewards) {
+  Scene scene(lone("tollgate"));
+  const int entry = test::find_road(scene.network(), "east_entry");
+  ManualSpawn spawn{entry, lane, 40.0, 0.0, 0.0, speed_kmh / 3.6, -1};
+  scene.reset(1, {&spawn, 1});
+  RouteFollower follower(speed_kmh);
+  const int flag_inside = scene.obs_dim() - 2, flag_waited = scene.obs_dim() - 1;
+  for (int t = 0; t < 2000; ++t) {
+    const StepResult& last = scene.last();
+    const AgentStep* me = find(last, 0);
+    if (!me || me->done) return me ? *me : AgentStep{};
+    Action act = follower.act(scene, 0);
+    if (wait && me->obs[flag_inside] > 0.5f && me->obs[flag_waited] < 0.5f) act.throttle = -1.0f;
+    std::vector<AgentAction> acts = {{0, act}};
+    const StepResult& r = scene.step(acts);
+    const AgentStep* now = find(r, 0);
+    if (now && block_rewards && now->obs[flag_inside] > 0.5f && !now->done)
+      block_rewards->push_back(now->reward);
+    if (now && now->done) return *now;
+  }
+  return {};
+}
+
+TEST(Tollgate, NotWaitingInTheGateIsOutOfRoad) {
+  std::vector<float> rewards;
+  const AgentStep end = drive_tollgate(0, 20.0, false, &rewards);
+  EXPECT_EQ(end.info.termination, Termination::kOutOfRoad);
+  EXPECT_EQ(end.reward, -10.0f);
+  EXPECT_GT(end.info.x, 117.0);  // it ended on leaving the block
+  EXPECT_LT(end.info.x, 125.0);
+  // Inside the block above 3 km/h the dense reward is the overspeed penalty -0.5 v / 80.
+  ASSERT_FALSE(rewards.empty());
+  for (float r : rewards) EXPECT_LT(r, 0.0f);
+}
+
+TEST(Tollgate, WaitingInTheGatePasses) {
+  const AgentStep end = drive_tollgate(0, 10.0, true, nullptr);
+  EXPECT_EQ(end.info.termination, Termination::kSuccess) << termination_name(end.info.termination);
+  EXPECT_EQ(end.reward, 10.0f);
+}
+
+TEST(Tollgate, DrivingIntoABoothIsACrash) {
+  const AgentStep end = drive_tollgate(1, 15.0, false, nullptr);
+  EXPECT_EQ(end.info.termination, Termination::kCrash);
+  EXPECT_EQ(end.reward, -10.0f);
+  EXPECT_LT(end.info.x, 112.0);
+}
+
+TEST(Tollgate, BoothsAreSeenByTheLidar) {
+  Scene scene(lone("tollgate"));
+  const int block = test::find_road(scene.network(), "east_toll_block");
+  // Parked in gate lane 2 at the block's entrance: booths on lanes 1 and 3 beside it.
+  ManualSpawn spawn{block, 2, 1.0, 0.0, 0.0, 0.0, -1};
+  const StepResult& r = scene.reset(1, {&spawn, 1});
+  const float* lidar = r.agents[0].obs + scene.lidar_offset();
+  // Ray 18 points right (lane 3's booth), ray 54 left (lane 1's booth): 3.5 - 1.75 = 1.75 m.
+  EXPECT_NEAR(lidar[18] * 20.0, 1.75, 0.05);
+  EXPECT_NEAR(lidar[54] * 20.0, 1.75, 0.05);
+  EXPECT_EQ(scene.spec().static_boxes.size(), 8u);
+}
+
+TEST(Bottleneck, SteeringOutOfTheNeckIsOutOfRoad) {
+  for (float steer : {1.0f, -1.0f}) {
+    Scene scene(lone("bottleneck"));
+    const int neck = test::find_road(scene.network(), "east_neck");
+    ManualSpawn spawn{neck, 0, 2.0, 0.0, 0.0, 6.0, -1};
+    scene.reset(1, {&spawn, 1});
+    const AgentStep* end = nullptr;
+    for (int t = 0; t < 50 && !end; ++t) {
+      std::vector<AgentAction> acts = {{0, {steer, 0.3f}}};
+      const StepResult& r = scene.step(acts);
+      if (const AgentStep* a = find(r, 0); a && a->done) end = a;
+    }
+    ASSERT_NE(end, nullptr);
+    EXPECT_EQ(end->info.termination, Termination::kOutOfRoad);
+    EXPECT_LT(end->info.x, 100.0);  // still beside the neck
+  }
+}
+
+TEST(Bottleneck, FollowerMergesThroughTheNeck) {
+  Scene scene(lone("bottleneck"));
+  const int entry = test::find_road(scene.network(), "west_entry");
+  for (int lane : {0, 3}) {
+    ManualSpawn spawn{entry, lane, 10.0, 0.0, 0.0, 0.0, -1};
+    scene.reset(2, {&spawn, 1});
+    RouteFollower follower(20.0);
+    const AgentStep* end = nullptr;
+    std::vector<AgentAction> acts;
+    for (int t = 0; t < 1000 && !end; ++t) {
+      follower.act_all(scene, acts);
+      if (const AgentStep* a = find(scene.step(acts), 0); a && a->done) end = a;
+    }
+    ASSERT_NE(end, nullptr);
+    EXPECT_EQ(end->info.termination, Termination::kSuccess)
+        << "from lane " << lane << ": " << termination_name(end->info.termination);
+  }
+}
+
+TEST(CorridorScenes, SideDetectorSeesTheRoadEdges) {
+  Scene scene(lone("bottleneck"));
+  const int entry = test::find_road(scene.network(), "east_entry");
+  // Lane 1 of 4, centred: the yellow line is 1.5 lanes to the left, the white edge 2.5 to the
+  // right. The side detector has 4 rays: ray 1 points right, ray 3 left (50 m range).
+  ManualSpawn spawn{entry, 1, 20.0, 0.0, 0.0, 0.0, -1};
+  const StepResult& r = scene.reset(1, {&spawn, 1});
+  const float* side = r.agents[0].obs;
+  EXPECT_NEAR(side[3] * 50.0, 1.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(side[1] * 50.0, 2.5 * kLaneWidth, 1e-3);
+  // Lane-line detector (after the 4 side and 6 ego values, 20 m): the broken lines beside the
+  // lane are 1.75 m away on both sides.
+  const float* lines = side + 4 + 6;
+  EXPECT_NEAR(lines[1] * 20.0, 0.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(lines[3] * 20.0, 0.5 * kLaneWidth, 1e-3);
+}
+
+}  // namespace
+}  // namespace copo::sim
