@@ -7,6 +7,7 @@ add_library(copo_sim STATIC
   corridor.cpp
   bottleneck.cpp
   tollgate.cpp
+  parking_lot.cpp
   line_detector.cpp
   scene_catalog.cpp
   scene_config.cpp

@@ -33,6 +33,7 @@ struct AgentState {
 
   // Route: roads from the spawn road to the destination road; route_pos indexes it.
   const std::vector<int>* route = nullptr;
+  int destination = -1;  // the route's last road
   int route_pos = 0;
   // Where the vehicle's centre is: a lane of the current route road when on_route, else any
   // lane of the network (road = -1 when off every lane).

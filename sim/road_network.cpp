@@ -30,11 +30,20 @@ void RoadNetwork::finalize() {
   for (const Road& r : roads_) {
     if (r.spawn) spawn_roads_.push_back(r.id);
     if (r.destination) destination_roads_.push_back(r.id);
+    if (r.parking_entry) {
+      if (r.parking_space >= static_cast<int>(parking_entries_.size()))
+        parking_entries_.resize(r.parking_space + 1, -1);
+      parking_entries_[r.parking_space] = r.id;
+    }
   }
   // Spawn slots every 8 m along each spawn lane, over the road length minus 10 m.
   for (int rid : spawn_roads_) {
     const Road& r = roads_[rid];
     for (int li = 0; li < static_cast<int>(r.lanes.size()); ++li) {
+      if (r.single_spawn_slot) {
+        slots_.push_back({rid, li, 0, 0.5 * kSlotSpacing});
+        continue;
+      }
       const double usable = r.lanes[li].length() - kSpawnMargin;
       for (int j = 0;; ++j) {
         const double s = 0.5 * kSlotSpacing + kSlotSpacing * j;

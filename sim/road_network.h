@@ -18,12 +18,16 @@ struct Road {
   // widens fans all its lanes out of the predecessor's last lane (successor_lane()).
   std::vector<int> next;
   std::vector<int> prev;
-  bool spawn = false;           // inbound entry road: agents spawn here
-  bool destination = false;     // outbound exit road: agents may be sent here
-  bool sidewalk_right = false;  // a 3 m sidewalk beyond the right edge (drawn; it is off-road)
-  int arm = -1;                 // index of the arm an entry/exit road belongs to
-  bool toll_block = false;      // Tollgate: the booth section with its speed limit and wait
-  bool fan = false;             // lanes converge or diverge (widening / narrowing sections)
+  bool spawn = false;              // inbound entry road: agents spawn here
+  bool destination = false;        // outbound exit road: agents may be sent here
+  bool sidewalk_right = false;     // a 3 m sidewalk beyond the right edge (drawn; it is off-road)
+  int arm = -1;                    // index of the arm an entry/exit road belongs to
+  bool toll_block = false;         // Tollgate: the booth section with its speed limit and wait
+  bool fan = false;                // lanes converge or diverge (widening / narrowing sections)
+  bool single_spawn_slot = false;  // one slot at s = 4 whatever the length (Parking Lot)
+  int parking_space = -1;          // Parking Lot: the space this road enters or leaves
+  bool parking_entry = false;      // the road into the space (a destination)
+  double success_s = -1;  // success once s >= this on a destination road; -1: 5 m from the end
 };
 
 // The lane of road `to` that lane `lane` of a road with `from_lanes` lanes continues on.
@@ -71,6 +75,9 @@ class RoadNetwork {
   std::span<const int> destination_roads() const { return destination_roads_; }
   std::span<const SpawnSlot> spawn_slots() const { return slots_; }
   int spawn_capacity() const { return static_cast<int>(slots_.size()); }
+  // Parking Lot: the road into space k (0-based), and the number of spaces (0 elsewhere).
+  int num_parking_spaces() const { return static_cast<int>(parking_entries_.size()); }
+  int parking_entry_road(int space) const { return parking_entries_[space]; }
 
   // Fewest-roads route from `from` to `to`, both included; empty when unreachable.
   const std::vector<int>& route(int from, int to) const { return routes_[from * num_roads() + to]; }
@@ -92,6 +99,7 @@ class RoadNetwork {
   std::vector<SpawnSlot> slots_;
   std::vector<std::vector<int>> routes_;
   std::vector<std::vector<int>> reachable_;
+  std::vector<int> parking_entries_;
   bool finalized_ = false;
 };
 

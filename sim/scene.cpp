@@ -63,7 +63,10 @@ void Scene::clear_world() {
   // A fresh Bullet world per episode: no solver caches or pair orderings survive a reset, so an
   // episode depends only on its seed and actions.
   physics_.reset();
-  physics_ = std::make_unique<PhysicsWorld>(VehicleParams{});
+  VehicleParams params;
+  params.allow_reverse = spec_.allow_reverse;
+  physics_ = std::make_unique<PhysicsWorld>(params);
+  space_taken_by_.assign(network_->num_parking_spaces(), -1);
   for (const StaticBox& b : spec_.static_boxes)
     physics_->add_static_box(b.x, b.y, b.heading, b.length, b.width, b.height);
   episode_step_ = 0;
@@ -84,10 +87,18 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
     for (int k = 0; k < config_.num_agents; ++k) {
       const int j = k + static_cast<int>(rng_.uniform_int(order.size() - k));
       std::swap(order[k], order[j]);
+    }
+    // Agents that start in parking spaces first, so that entrance agents choose among the
+    // spaces that are still free (only entrance agents hold a space as their destination).
+    std::stable_partition(order.begin(), order.begin() + config_.num_agents,
+                          [&](int i) { return network_->road(slots[i].road).parking_space >= 0; });
+    for (int k = 0; k < config_.num_agents; ++k) {
       const SpawnSlot& slot = slots[order[k]];
       const double ds = rng_.uniform(-1.0, 1.0);
       const double dl = rng_.uniform(-0.25, 0.25);
-      spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1);
+      if (!spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1))
+        throw std::logic_error("reset: no destination for an agent on road " +
+                               network_->road(slot.road).name);
     }
   } else {
     for (const ManualSpawn& m : spawns) {
@@ -97,7 +108,9 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
       if (m.lane < 0 || m.lane >= static_cast<int>(network_->road(m.road).lanes.size()))
         throw std::invalid_argument("ManualSpawn.lane " + std::to_string(m.lane) +
                                     " does not exist");
-      spawn(m.road, m.lane, m.s, m.l, m.heading_offset, m.speed, m.destination);
+      if (!spawn(m.road, m.lane, m.s, m.l, m.heading_offset, m.speed, m.destination))
+        throw std::invalid_argument("ManualSpawn on road " + network_->road(m.road).name +
+                                    ": no free destination");
     }
   }
   for (size_t i = 0; i < agents_.size(); ++i) result_agent_index_.push_back(static_cast<int>(i));
@@ -105,17 +118,42 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
   return result_;
 }
 
-AgentState& Scene::spawn(int road, int lane, double s, double l, double heading_offset,
+int Scene::choose_destination(int road) {
+  const RoadNetwork& net = *network_;
+  const std::vector<int>& dests = net.reachable_destinations(road);
+  candidates_.clear();
+  if (net.num_parking_spaces() == 0) {
+    candidates_ = dests;
+  } else if (net.road(road).parking_space >= 0) {
+    // An agent leaving a space targets a random exit.
+    for (int d : dests)
+      if (!net.road(d).parking_entry) candidates_.push_back(d);
+  } else {
+    // An agent from an entrance targets a space that nobody else is heading for.
+    for (int d : dests) {
+      const Road& r = net.road(d);
+      if (r.parking_entry && space_taken_by_[r.parking_space] < 0) candidates_.push_back(d);
+    }
+  }
+  if (candidates_.empty()) return -1;
+  return candidates_[rng_.uniform_int(candidates_.size())];
+}
+
+AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_offset,
                          double speed, int destination) {
   const RoadNetwork& net = *network_;
   const Lane& ln = net.road(road).lanes[lane];
   const Vec2 p = ln.position(s, l);
   const double h = ln.heading_at(s) + heading_offset;
-  if (destination < 0) {
-    const std::vector<int>& dests = net.reachable_destinations(road);
-    if (dests.empty())
-      throw std::invalid_argument("no destination reachable from road " + net.road(road).name);
-    destination = dests[rng_.uniform_int(dests.size())];
+  if (destination < 0) destination = choose_destination(road);
+  if (destination < 0) return nullptr;
+  if (net.road(destination).parking_entry) {
+    const int space = net.road(destination).parking_space;
+    if (space_taken_by_[space] >= 0)
+      throw std::invalid_argument("parking space " + std::to_string(space + 1) +
+                                  " is already the destination of agent " +
+                                  std::to_string(space_taken_by_[space]));
+    space_taken_by_[space] = next_id_;
   }
   const std::vector<int>& route = net.route(road, destination);
   if (route.empty())
@@ -134,9 +172,10 @@ AgentState& Scene::spawn(int road, int lane, double s, double l, double heading_
   a.speed_kmh = speed * 3.6;
   a.spawned_now = true;
   for (int r : route) a.route_length += net.road(r).lanes[0].length();
+  a.destination = destination;
   agents_.push_back(a);
   id_to_index_.push_back(static_cast<int>(agents_.size()) - 1);
-  return agents_.back();
+  return &agents_.back();
 }
 
 namespace {
@@ -254,6 +293,9 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   // Agents that ended in this step: crashed and out-of-road ones stay as static obstacles.
   for (AgentState& a : agents_) {
     if (!a.alive() || a.termination == Termination::kNone) continue;
+    if (const Road& dest = network_->road(a.destination); dest.parking_entry) {
+      if (space_taken_by_[dest.parking_space] == a.id) space_taken_by_[dest.parking_space] = -1;
+    }
     const bool stays =
         (a.termination == Termination::kCrash || a.termination == Termination::kOutOfRoad) &&
         config_.delay_done > 0;
@@ -346,7 +388,10 @@ void Scene::compute_reward_and_termination(AgentState& a) {
   }
   Termination t = Termination::kNone;
   const bool at_destination = a.on_route && a.route_pos + 1 == static_cast<int>(route.size());
-  if (at_destination && a.coord.s >= net.road(a.road).lanes[a.lane].length() - 5.0) {
+  const Road& here = net.road(std::max(a.road, 0));
+  const double success_s =
+      here.success_s >= 0 ? here.success_s : here.lanes[std::max(a.lane, 0)].length() - 5.0;
+  if (at_destination && a.coord.s >= success_s) {
     t = Termination::kSuccess;
   } else if (a.road < 0 || left_toll_early || touches_continuous_line(a)) {
     t = Termination::kOutOfRoad;
@@ -411,10 +456,13 @@ void Scene::respawn() {
   for (const SpawnSlot& slot : network_->spawn_slots()) {
     if (in_world >= config_.num_agents) return;
     if (slot.index != 0 || !slot_free(slot)) continue;
-    ++in_world;
+    // A space that an entrance agent is heading for is not spawned into.
+    const int space = network_->road(slot.road).parking_space;
+    if (space >= 0 && space_taken_by_[space] >= 0) continue;
     const double ds = rng_.uniform(-1.0, 1.0);
     const double dl = rng_.uniform(-0.25, 0.25);
-    spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1);
+    if (!spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1)) continue;
+    ++in_world;
     result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
   }
 }

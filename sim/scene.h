@@ -104,6 +104,8 @@ class Scene {
   const AgentState* agent(AgentId id) const;
   // Every vehicle body in the world (for pictures).
   void vehicles(std::vector<VehicleView>& out) const;
+  // Parking Lot: the agent whose destination is space k (0-based), or -1 when it is free.
+  AgentId parking_space_holder(int space) const { return space_taken_by_.at(space); }
   // Total agents spawned in this episode (ids are 0 .. spawned-1).
   int agents_spawned() const { return next_id_; }
   const SceneTimings& timings() const { return timings_; }
@@ -112,8 +114,10 @@ class Scene {
  private:
   void clear_world();
   void apply_actions(std::span<const AgentAction> actions);
-  AgentState& spawn(int road, int lane, double s, double l, double heading_offset, double speed,
+  // Returns nullptr when no destination is available (Parking Lot: no free space).
+  AgentState* spawn(int road, int lane, double s, double l, double heading_offset, double speed,
                     int destination);
+  int choose_destination(int road);
   void update_localization(AgentState& a);
   bool touches_continuous_line(const AgentState& a) const;
   void compute_reward_and_termination(AgentState& a);
@@ -143,8 +147,10 @@ class Scene {
   std::vector<Vec2> road_checkpoint_;   // road centre at the end of each road
   std::vector<float> obs_buffer_;
   std::vector<int> result_agent_index_;
-  std::vector<Action> pending_;        // this step's action per index in agents_
-  std::vector<int> vehicle_to_agent_;  // physics handle -> index in agents_
+  std::vector<Action> pending_;          // this step's action per index in agents_
+  std::vector<int> vehicle_to_agent_;    // physics handle -> index in agents_
+  std::vector<AgentId> space_taken_by_;  // Parking Lot: the agent heading for each space
+  std::vector<int> candidates_;
   StepResult result_;
   SceneTimings timings_;
 };

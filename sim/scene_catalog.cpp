@@ -8,14 +8,14 @@ namespace copo::sim {
 
 const std::vector<std::string>& scene_names() {
   static const std::vector<std::string> kNames = {"roundabout", "intersection", "tollgate",
-                                                  "bottleneck"};
+                                                  "bottleneck", "parking_lot"};
   return kNames;
 }
 
 SceneSpec scene_spec(const std::string& name) {
   // Networks are immutable, so one shared copy per kind serves every scene instance.
   static std::mutex mu;
-  static std::shared_ptr<const RoadNetwork> roundabout, intersection, tollgate, bottleneck;
+  static std::shared_ptr<const RoadNetwork> roundabout, intersection, tollgate, bottleneck, parking;
   std::lock_guard<std::mutex> lock(mu);
   SceneSpec spec;
   spec.name = name;
@@ -39,6 +39,16 @@ SceneSpec scene_spec(const std::string& name) {
     spec.observation.side_range = 50.0;
     spec.observation.lane_line_rays = 4;
     spec.observation.lane_line_range = 20.0;
+    return spec;
+  }
+  if (name == "parking_lot") {
+    if (!parking) parking = build_parking_lot();
+    spec.default_agents = 10;
+    spec.network = parking;
+    // Out of road: off every lane, the yellow line or the sidewalk; the white lines of the
+    // aisle and the spaces are crossed on the way in and out.
+    spec.white_line_out_of_road = false;
+    spec.allow_reverse = true;
     return spec;
   }
   if (name == "tollgate") {

@@ -45,6 +45,7 @@ struct SceneSpec {
   bool white_line_out_of_road = true;  // touching a continuous white line ends the agent
   double speed_reward_weight = 0.1;    // default of reward.speed_weight
   TollRules toll;
+  bool allow_reverse = false;  // Parking Lot: negative throttle drives backwards
   std::vector<StaticBox> static_boxes;
 };
 
@@ -58,6 +59,7 @@ std::shared_ptr<const RoadNetwork> build_roundabout();
 std::shared_ptr<const RoadNetwork> build_intersection();
 std::shared_ptr<const RoadNetwork> build_bottleneck();
 std::shared_ptr<const RoadNetwork> build_tollgate();
+std::shared_ptr<const RoadNetwork> build_parking_lot();
 std::vector<StaticBox> tollgate_booths(const RoadNetwork& tollgate);
 
 // Builds one direction of a straight multi-lane corridor along x, section by section, for the

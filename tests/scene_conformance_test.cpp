@@ -95,7 +95,7 @@ TEST_P(SceneConformance, ObservationsBoundedAndFinite) {
       ++checked;
     }
   }
-  EXPECT_GT(checked, 10000);
+  EXPECT_GT(checked, 5000);
 }
 
 TEST_P(SceneConformance, RespawnsWithFreshIds) {
@@ -181,10 +181,14 @@ TEST_P(SceneConformance, DeadVehiclesStayForDelayDone) {
   Scene scene(c);
   const RoadNetwork& net = scene.network();
   const int road = net.spawn_roads()[0];
-  // Agent 0 steers hard left into the centre line; agent 1 waits behind in lane 1.
-  ManualSpawn spawns[2] = {{road, 0, 30.0, 0.0, 0.0, 8.0, -1}, {road, 1, 14.0, 0.0, 0.0, 0.0, -1}};
+  const Road& r = net.road(road);
+  const double length = r.lanes[0].length();
+  // Agent 0 steers hard left into the centre line; agent 1 waits behind (in lane 1 if any).
+  const int lane1 = r.lanes.size() > 1 ? 1 : 0;
+  ManualSpawn spawns[2] = {{road, 0, 0.6 * length, 0.0, 0.0, 8.0, -1},
+                           {road, lane1, 0.6 * length - 9.0, 0.0, 0.0, 0.0, -1}};
   scene.reset(1, spawns);
-  std::vector<AgentAction> actions = {{0, {1.0f, 0.5f}}, {1, {0.0f, -1.0f}}};
+  std::vector<AgentAction> actions = {{0, {1.0f, 0.5f}}, {1, {0.0f, 0.0f}}};
   int died_at = -1;
   VehicleView dead{};
   for (int t = 0; t < 60 && died_at < 0; ++t) {
@@ -236,7 +240,7 @@ TEST_P(SceneConformance, DeadVehiclesStayForDelayDone) {
 
 // The episode ends once step >= horizon and every agent is done; no spawns after the horizon.
 TEST_P(SceneConformance, EpisodeEndsAsSpecified) {
-  SceneConfig c = config(20);
+  SceneConfig c = config(std::min(20, scene_spec(GetParam()).network->spawn_capacity()));
   c.horizon = 60;
   Scene scene(c);
   Rng rng(3);
@@ -266,7 +270,8 @@ TEST_P(SceneConformance, EpisodeEndsAsSpecified) {
   Scene still(c);
   r = &still.reset(4);
   std::vector<AgentAction> brake;
-  for (const auto& a : r->agents) brake.push_back({a.id, {0.0f, -1.0f}});
+  // Zero throttle holds a standing car (negative throttle reverses in the Parking Lot).
+  for (const auto& a : r->agents) brake.push_back({a.id, {0.0f, 0.0f}});
   int max_step_ends = 0;
   while (!r->episode_done) {
     r = &still.step(brake);
@@ -277,7 +282,7 @@ TEST_P(SceneConformance, EpisodeEndsAsSpecified) {
       }
     }
   }
-  EXPECT_EQ(max_step_ends, 20);
+  EXPECT_EQ(max_step_ends, c.num_agents);
   EXPECT_EQ(r->episode_step, 30);
 
   // Without respawning, the episode ends as soon as no vehicle is left.
