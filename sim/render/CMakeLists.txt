@@ -1,5 +1,9 @@
 # Pictures live outside the simulation core: this library only reads a scene's state.
-add_library(copo_render_lib STATIC top_down_renderer.cpp)
+add_library(copo_render_lib STATIC
+  road_painter.cpp
+  vehicle_painter.cpp
+  top_down_renderer.cpp
+)
 target_include_directories(copo_render_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(copo_render_lib PUBLIC copo_sim PRIVATE PkgConfig::CAIRO)
 
