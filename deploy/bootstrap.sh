@@ -11,6 +11,7 @@ PACKAGES=(
   libcli11-dev                    # command-line flags
   libcairo2-dev                   # top-down pictures (PNG)
   libgtest-dev libbenchmark-dev   # tests and benchmarks
+  ffmpeg                          # copo_render --video: encodes the frames into an MP4
 )
 
 missing=()

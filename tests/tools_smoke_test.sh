@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Checks that the command-line tools work end to end: copo_render writes a real PNG, bad input
-# is refused with a message naming the field, and copo_sim_bench prints its JSON fields.
+# Checks that the command-line tools work end to end: copo_render writes a real PNG, a trajectory
+# plot and (when ffmpeg is installed) a video, bad input is refused with a message naming the
+# field or flag, and copo_sim_bench prints its JSON fields.
 set -euo pipefail
 BIN="$1"
 TMP="$(mktemp -d)"
@@ -10,6 +11,38 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$BIN/sim/render/copo_render" --scene intersection --steps 20 --out "$TMP/f.png" --width 400
 [ "$(head -c 8 "$TMP/f.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "not a PNG"
 [ "$(stat -c %s "$TMP/f.png")" -gt 5000 ] || fail "PNG suspiciously small"
+
+"$BIN/sim/render/copo_render" --scene roundabout --policy follow --steps 60 --trajectory \
+  --window 25 --out "$TMP/t.png"
+[ "$(head -c 8 "$TMP/t.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] ||
+  fail "trajectory plot is not a PNG"
+[ "$(stat -c %s "$TMP/t.png")" -gt 5000 ] || fail "trajectory PNG suspiciously small"
+set +e
+msg="$("$BIN/sim/render/copo_render" --trajectory --window 0 --out "$TMP/g.png" 2>&1)"; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "--window 0 not refused with exit code 2 (rc $rc)"
+echo "$msg" | grep -q -- "--window" || fail "error does not name --window: $msg"
+set +e
+msg="$("$BIN/sim/render/copo_render" --trajectory --steps 10 --out "$TMP/g.png" 2>&1)"; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "--steps 10 with --window 25 not refused with exit code 2 (rc $rc)"
+echo "$msg" | grep -q -- "--steps" || fail "error does not name --steps: $msg"
+
+# A missing ffmpeg is reported as such (an empty PATH hides it whether installed or not).
+set +e
+msg="$(PATH=/nonexistent "$BIN/sim/render/copo_render" --steps 2 --video "$TMP/n.mp4" \
+  --out "$TMP/g.png" 2>&1)"; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "--video without ffmpeg not refused with exit code 2 (rc $rc)"
+echo "$msg" | grep -q "ffmpeg" || fail "error does not name ffmpeg: $msg"
+if command -v ffmpeg >/dev/null 2>&1; then
+  "$BIN/sim/render/copo_render" --scene intersection --steps 30 --video "$TMP/v.mp4" \
+    --width 400 --out "$TMP/v.png"
+  [ -s "$TMP/v.mp4" ] || fail "video is missing or empty"
+  [ "$(head -c 8 "$TMP/v.mp4" | tail -c 4)" = "ftyp" ] || fail "video is not an MP4"
+else
+  echo "ffmpeg not installed: --video check skipped"
+fi
 
 set +e
 msg="$("$BIN/sim/render/copo_render" --scene highway --steps 1 --out "$TMP/g.png" 2>&1)"; rc=$?

@@ -51,11 +51,15 @@ Rgb agent_colour(sim::AgentId id) {
   return from_hue_chroma(agent_hue(id), chroma, value - chroma);
 }
 
-Rgb agent_colour_at_lightness(sim::AgentId id, double lightness) {
+Rgb hue_at_lightness(double hue, double lightness) {
   const double saturation = 0.85;
   const double l = std::clamp(lightness, 0.0, 1.0);
   const double chroma = (1.0 - std::abs(2.0 * l - 1.0)) * saturation;
-  return from_hue_chroma(agent_hue(id), chroma, l - 0.5 * chroma);
+  return from_hue_chroma(hue, chroma, l - 0.5 * chroma);
+}
+
+Rgb agent_colour_at_lightness(sim::AgentId id, double lightness) {
+  return hue_at_lightness(agent_hue(id), lightness);
 }
 
 void paint_vehicle_body(cairo_t* cr, const WorldView& v, const sim::VehicleView& veh) {

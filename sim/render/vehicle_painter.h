@@ -19,7 +19,10 @@ inline constexpr Rgb kObstacleRed{0.85, 0.1, 0.1};
 double agent_hue(sim::AgentId id);
 // The body colour of a live agent in the top-down view.
 Rgb agent_colour(sim::AgentId id);
-// The agent's hue at a lightness in [0, 1] (0 black, 1 white), for light-to-dark ramps.
+// A strongly saturated colour of `hue` in [0, 1) at a lightness in [0, 1] (0 black, 1 white),
+// for light-to-dark ramps.
+Rgb hue_at_lightness(double hue, double lightness);
+// The agent's hue at a lightness.
 Rgb agent_colour_at_lightness(sim::AgentId id, double lightness);
 
 // The vehicle's chassis as a filled rotated rectangle with a dark outline and a windscreen mark
