@@ -1,6 +1,7 @@
 // Bottleneck: 4 lanes per direction; entry 0-60, narrowing 60-80 (lanes 1-3 merge into lane 0),
 // a single-lane neck 80-100, widening 100-120 (1 -> 4) and exit 120-180. Same frame as the
-// other scenes: forward traffic along +x below the centre line y = -1.75.
+// other scenes: forward traffic along +x below the centre line y = -1.75; the opposite
+// direction meets the same sections in reverse (the layout is symmetric about x = 90).
 #include "sim/scene_catalog.h"
 
 namespace copo::sim {
@@ -12,12 +13,14 @@ std::shared_ptr<const RoadNetwork> build_bottleneck() {
   const auto B = LineType::kBroken;
   const std::vector<double> four{0, 1, 2, 3}, merged{0, 0, 0, 0}, one{0};
   for (int dir : {+1, -1}) {
-    CorridorBuilder c(*net, dir, dir > 0 ? "east_" : "west_", 180.0);
-    const int entry = c.section("entry", 0, 60, four, four, Y, B, W);
-    c.section("narrow", 60, 80, four, merged, Y, B, W);
-    c.section("neck", 80, 100, one, one, Y, B, W);
-    c.section("widen", 100, 120, merged, four, Y, B, W);
-    const int exit = c.section("exit", 120, 180, four, four, Y, B, W);
+    // x of the section boundaries in this direction's order of travel.
+    auto x = [&](double along) { return dir > 0 ? along : 180.0 - along; };
+    CorridorBuilder c(*net, dir, dir > 0 ? "east_" : "west_");
+    const int entry = c.section("entry", x(0), x(60), four, four, Y, B, W);
+    c.section("narrow", x(60), x(80), four, merged, Y, B, W);
+    c.section("neck", x(80), x(100), one, one, Y, B, W);
+    c.section("widen", x(100), x(120), merged, four, Y, B, W);
+    const int exit = c.section("exit", x(120), x(180), four, four, Y, B, W);
     net->mutable_road(entry).spawn = true;
     net->mutable_road(exit).destination = true;
   }

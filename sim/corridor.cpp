@@ -3,15 +3,12 @@
 
 namespace copo::sim {
 
-Vec2 CorridorBuilder::point(double along, double slot) const {
-  // Forward (+1) runs along +x with its lanes below the centre line y = -1.75; the opposite
-  // direction (-1) runs along -x from the far end with its lanes above it.
+Vec2 CorridorBuilder::point(double x, double slot) const {
   const double lateral = (slot + 0.5) * kLaneWidth;
-  if (dir_ > 0) return {along, -1.75 - lateral};
-  return {total_ - along, -1.75 + lateral};
+  return {x, dir_ > 0 ? -1.75 - lateral : -1.75 + lateral};
 }
 
-int CorridorBuilder::section(const std::string& name, double from, double to,
+int CorridorBuilder::section(const std::string& name, double x0, double x1,
                              const std::vector<double>& start_slot,
                              const std::vector<double>& end_slot, LineType left, LineType between,
                              LineType right) {
@@ -20,7 +17,7 @@ int CorridorBuilder::section(const std::string& name, double from, double to,
   bool fan = false;
   for (size_t k = 0; k < start_slot.size(); ++k) {
     road.lanes.push_back(
-        Lane::straight_between(point(from, start_slot[k]), point(to, end_slot[k]), kLaneWidth));
+        Lane::straight_between(point(x0, start_slot[k]), point(x1, end_slot[k]), kLaneWidth));
     fan |= start_slot[k] != end_slot[k];
   }
   road.fan = fan;

@@ -50,6 +50,8 @@ struct SceneSpec {
 };
 
 // Names accepted by scene_spec().
+inline constexpr double kLaneWidth = 3.5;
+
 const std::vector<std::string>& scene_names();
 
 // Throws ConfigError on field "scene" for an unknown name.
@@ -64,26 +66,23 @@ std::vector<StaticBox> tollgate_booths(const RoadNetwork& tollgate);
 
 // Builds one direction of a straight multi-lane corridor along x, section by section, for the
 // Bottleneck and the Tollgate. Lane k sits at lateral slot k (0 next to the centre line
-// y = -1.75); a section may move each lane from one slot to another (fans).
+// y = -1.75; forward traffic below it, the opposite direction above); a section may move each
+// lane from one slot to another (fans).
 class CorridorBuilder {
  public:
-  CorridorBuilder(RoadNetwork& net, int direction, const std::string& prefix, double total_length)
-      : net_(net), dir_(direction), prefix_(prefix), total_(total_length) {}
-  // Adds a road from x0 to x1 (in the direction's own distance along the corridor) whose lane k
-  // runs from slot start_slot[k] to slot end_slot[k]. Connects it after the previous section.
-  int section(const std::string& name, double from, double to,
-              const std::vector<double>& start_slot, const std::vector<double>& end_slot,
-              LineType left, LineType between, LineType right);
+  CorridorBuilder(RoadNetwork& net, int direction, const std::string& prefix)
+      : net_(net), dir_(direction), prefix_(prefix) {}
+  // Adds a road from x = x0 to x = x1 whose lane k runs from slot start_slot[k] to slot
+  // end_slot[k], and connects it after the previous section.
+  int section(const std::string& name, double x0, double x1, const std::vector<double>& start_slot,
+              const std::vector<double>& end_slot, LineType left, LineType between, LineType right);
 
  private:
-  Vec2 point(double along, double slot) const;
+  Vec2 point(double x, double slot) const;
   RoadNetwork& net_;
   int dir_;
   std::string prefix_;
-  double total_;
   int last_ = -1;
 };
-
-inline constexpr double kLaneWidth = 3.5;
 
 }  // namespace copo::sim

@@ -18,14 +18,28 @@ std::shared_ptr<const RoadNetwork> build_tollgate() {
   const auto B = LineType::kBroken;
   const std::vector<double> three{0, 1, 2}, eight{0, 1, 2, 3, 4, 5, 6, 7};
   const std::vector<double> fanned{0, 1, 2, 2, 2, 2, 2, 2};  // lanes 3-7 open out of lane 2
-  for (int dir : {+1, -1}) {
-    CorridorBuilder c(*net, dir, dir > 0 ? "east_" : "west_", kLength);
+  // Both directions share the sections in x (the booths stand at x = 112 for both), so the
+  // opposite direction meets them in reverse: it widens over 152-117 and narrows over 105-70.
+  {
+    CorridorBuilder c(*net, +1, "east_");
     const int entry = c.section("entry", 0, 70, three, three, Y, B, W);
     c.section("widen", 70, 105, fanned, eight, Y, B, W);
     c.section("approach", 105, 107, eight, eight, Y, B, W);
     const int block = c.section("toll_block", 107, 117, eight, eight, Y, W, W);
     c.section("narrow", 117, 152, eight, fanned, Y, B, W);
     const int exit = c.section("exit", 152, kLength, three, three, Y, B, W);
+    net->mutable_road(entry).spawn = true;
+    net->mutable_road(exit).destination = true;
+    net->mutable_road(block).toll_block = true;
+  }
+  {
+    CorridorBuilder c(*net, -1, "west_");
+    const int entry = c.section("entry", kLength, 152, three, three, Y, B, W);
+    c.section("widen", 152, 117, fanned, eight, Y, B, W);
+    const int block = c.section("toll_block", 117, 107, eight, eight, Y, W, W);
+    c.section("approach", 107, 105, eight, eight, Y, B, W);
+    c.section("narrow", 105, 70, eight, fanned, Y, B, W);
+    const int exit = c.section("exit", 70, 0, three, three, Y, B, W);
     net->mutable_road(entry).spawn = true;
     net->mutable_road(exit).destination = true;
     net->mutable_road(block).toll_block = true;

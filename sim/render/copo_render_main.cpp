@@ -137,7 +137,8 @@ void run(const Flags& f) {
 int main(int argc, char** argv) {
   CLI::App app{"Render a top-down picture of a scene after N steps of a simple policy"};
   Flags f;
-  app.add_option("--scene", f.scene_name, "roundabout | intersection");
+  app.add_option("--scene", f.scene_name,
+                 "roundabout | intersection | tollgate | bottleneck | parking_lot");
   app.add_option("--steps", f.steps, "env steps before the picture")->check(CLI::NonNegativeNumber);
   app.add_option("--out", f.out, "output PNG path (the trajectory plot with --trajectory)");
   app.add_option("--policy", f.policy, "follow (lane follower) | random | sinusoid")

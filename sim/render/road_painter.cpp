@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <vector>
+
+#include "sim/scene_catalog.h"
 
 namespace copo::render {
 namespace {
@@ -85,6 +89,26 @@ void paint_road_network(cairo_t* cr, const WorldView& v, const sim::RoadNetwork&
       if (i == 0) draw_line(cr, v, lane, 0.5 * lane.width(), lane.left_line);
       draw_line(cr, v, lane, -0.5 * lane.width(), lane.right_line);
     }
+  }
+  // Static obstacles of the scene (toll booths), dark grey with a black rim.
+  std::vector<sim::StaticBox> boxes;
+  try {
+    boxes = sim::scene_spec(net.name()).static_boxes;
+  } catch (const std::exception&) {
+    // A network that is not in the catalogue has no static obstacles.
+  }
+  for (const sim::StaticBox& b : boxes) {
+    cairo_save(cr);
+    cairo_translate(cr, v.px(b.x), v.py(b.y));
+    cairo_rotate(cr, -b.heading);
+    cairo_rectangle(cr, -0.5 * b.length * v.scale, -0.5 * b.width * v.scale, b.length * v.scale,
+                    b.width * v.scale);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+    cairo_restore(cr);
   }
 }
 
