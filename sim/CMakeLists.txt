@@ -16,6 +16,7 @@ add_library(copo_sim STATIC
   scene.cpp
   scene_observation.cpp
   route_follower.cpp
+  idm_driver.cpp
 )
 target_include_directories(copo_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(copo_sim PUBLIC copo_common PRIVATE PkgConfig::BULLET)

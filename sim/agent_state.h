@@ -47,6 +47,7 @@ struct AgentState {
   float last_action[2] = {0.0f, 0.0f};
   int age = 0;               // env steps since spawn
   bool spawned_now = false;  // spawned in the current step: reward 0
+  bool rule_based = false;   // driven by the scene's rule-based driver (not a learning agent)
   bool crashed = false;      // a contact with another vehicle in this step's substeps
   float reward = 0.0f;
   int toll_steps = -1;  // env steps seen inside the toll block (-1: not entered yet)

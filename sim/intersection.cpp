@@ -65,6 +65,11 @@ std::shared_ptr<const RoadNetwork> build_intersection() {
     uturn[k] = net->add_road(make(
         arm + "_uturn", box_in0, [](RoadPen& p) { return p.arc(1.75, 180, +1); }, N, N, N, false));
   }
+  // Straight and right-turning traffic has the right of way over left turns and U-turns.
+  for (int k = 0; k < 4; ++k) {
+    net->mutable_road(straight[k]).priority = 1;
+    net->mutable_road(right[k]).priority = 1;
+  }
   // Rotating by +90 degrees maps west to south: the arm to the right of arm k is k + 1.
   for (int k = 0; k < 4; ++k) {
     for (int movement : {right[k], straight[k], left[k], uturn[k]})

@@ -179,6 +179,11 @@ std::shared_ptr<const RoadNetwork> build_parking_lot() {
   net->connect(s_left, aisle_start);
   net->connect(s_straight, north_out);
 
+  // The aisle and the through road of the T have the right of way over turning traffic.
+  for (const Road& r : net->roads())
+    if (r.name.rfind("aisle_", 0) == 0 || r.name.rfind("t_north_straight", 0) == 0 ||
+        r.name.rfind("t_south_straight", 0) == 0)
+      net->mutable_road(r.id).priority = 1;
   for (int id : {west_in, north_in, south_in}) {
     Road& r = net->mutable_road(id);
     r.spawn = true;

@@ -77,11 +77,83 @@ void RoadNetwork::finalize() {
       std::reverse(path.begin(), path.end());
     }
   }
+  compute_conflicts();
   reachable_.assign(n, {});
   for (int src = 0; src < n; ++src)
     for (int dst : destination_roads_)
       if (!route(src, dst).empty()) reachable_[src].push_back(dst);
   finalized_ = true;
+}
+
+void RoadNetwork::compute_conflicts() {
+  constexpr double kNear = 2.5, kStep = 0.5;
+  struct Sampled {
+    int road, lane;
+    std::vector<Vec2> pts;
+    Bounds box;
+  };
+  std::vector<Sampled> all;
+  lane_base_.assign(roads_.size(), 0);
+  for (const Road& r : roads_) {
+    lane_base_[r.id] = static_cast<int>(all.size());
+    for (int li = 0; li < static_cast<int>(r.lanes.size()); ++li) {
+      const Lane& lane = r.lanes[li];
+      Sampled sm{r.id, li, {}, {1e300, 1e300, -1e300, -1e300}};
+      const int count = std::max(2, static_cast<int>(std::ceil(lane.length() / kStep)) + 1);
+      for (int i = 0; i < count; ++i) {
+        const Vec2 p = lane.position(lane.length() * i / (count - 1));
+        sm.pts.push_back(p);
+        sm.box = {std::min(sm.box.min_x, p.x), std::min(sm.box.min_y, p.y),
+                  std::max(sm.box.max_x, p.x), std::max(sm.box.max_y, p.y)};
+      }
+      all.push_back(std::move(sm));
+    }
+  }
+  conflicts_.assign(all.size(), {});
+  // Roads up to two apart along the graph join end to start; their lanes meet by design.
+  auto follows = [&](int a, int b) {
+    for (int n1 : roads_[a].next) {
+      if (n1 == b) return true;
+      for (int n2 : roads_[n1].next)
+        if (n2 == b) return true;
+    }
+    return false;
+  };
+  auto adjacent = [&](int a, int b) { return follows(a, b) || follows(b, a); };
+  for (size_t i = 0; i < all.size(); ++i) {
+    for (size_t j = i + 1; j < all.size(); ++j) {
+      const Sampled& A = all[i];
+      const Sampled& B = all[j];
+      if (A.road == B.road || adjacent(A.road, B.road)) continue;
+      if (A.box.max_x + kNear < B.box.min_x || B.box.max_x + kNear < A.box.min_x ||
+          A.box.max_y + kNear < B.box.min_y || B.box.max_y + kNear < A.box.min_y)
+        continue;
+      if ((A.pts.front() - B.pts.front()).norm() < 0.5) continue;  // diverging from one point
+      const double la = roads_[A.road].lanes[A.lane].length(),
+                   lb = roads_[B.road].lanes[B.lane].length();
+      // First point of A near B, and first point of B near A.
+      int ia = -1, ja = -1, ib = -1, jb = -1;
+      for (size_t p = 0; p < A.pts.size() && ia < 0; ++p)
+        for (size_t q = 0; q < B.pts.size(); ++q)
+          if ((A.pts[p] - B.pts[q]).squared_norm() < kNear * kNear) {
+            ia = static_cast<int>(p);
+            ja = static_cast<int>(q);
+            break;
+          }
+      if (ia < 0) continue;
+      for (size_t q = 0; q < B.pts.size() && ib < 0; ++q)
+        for (size_t p = 0; p < A.pts.size(); ++p)
+          if ((A.pts[p] - B.pts[q]).squared_norm() < kNear * kNear) {
+            ib = static_cast<int>(q);
+            jb = static_cast<int>(p);
+            break;
+          }
+      const double sa = la * ia / (A.pts.size() - 1), sa_other = lb * ja / (B.pts.size() - 1);
+      const double sb = lb * ib / (B.pts.size() - 1), sb_other = la * jb / (A.pts.size() - 1);
+      conflicts_[i].push_back({B.road, B.lane, sa, sa_other});
+      conflicts_[j].push_back({A.road, A.lane, sb, sb_other});
+    }
+  }
 }
 
 LaneRef RoadNetwork::locate_on_road(int road, Vec2 p) const {

@@ -28,6 +28,8 @@ struct Road {
   int parking_space = -1;          // Parking Lot: the space this road enters or leaves
   bool parking_entry = false;      // the road into the space (a destination)
   double success_s = -1;  // success once s >= this on a destination road; -1: 5 m from the end
+  int priority = 0;       // right of way at crossings and merges (the rule-based driver yields
+                          // to higher priority): the ring of a roundabout, straight movements
 };
 
 // The lane of road `to` that lane `lane` of a road with `from_lanes` lanes continues on.
@@ -38,6 +40,15 @@ struct SpawnSlot {
   int lane = -1;
   int index = 0;  // j: slot centre at s = 4 + 8 j; j = 0 is the upstream end of the lane
   double s = 0.0;
+};
+
+// Where two lanes of different roads cross or merge: the first point of this lane whose centre
+// line comes within 2.5 m of the other's (s_self), and the matching point on the other (s_other).
+struct LaneConflict {
+  int road = -1;
+  int lane = -1;
+  double s_self = 0.0;
+  double s_other = 0.0;
 };
 
 struct Bounds {
@@ -91,6 +102,12 @@ class RoadNetwork {
 
   Bounds bounds() const;
 
+  // Crossings and merges of lane `lane` of road `road` with lanes of other roads (computed by
+  // finalize(); diverging lanes that share their start and consecutive roads are not conflicts).
+  const std::vector<LaneConflict>& conflicts(int road, int lane) const {
+    return conflicts_[lane_base_[road] + lane];
+  }
+
  private:
   std::string name_;
   std::vector<Road> roads_;
@@ -100,6 +117,9 @@ class RoadNetwork {
   std::vector<std::vector<int>> routes_;
   std::vector<std::vector<int>> reachable_;
   std::vector<int> parking_entries_;
+  std::vector<int> lane_base_;
+  std::vector<std::vector<LaneConflict>> conflicts_;
+  void compute_conflicts();
   bool finalized_ = false;
 };
 

@@ -92,6 +92,11 @@ std::shared_ptr<const RoadNetwork> build_roundabout() {
         arm + "_ring_b", split0, [](RoadPen& p) { return p.arc(31.09, 40, +1); }, W, W, false));
   }
   for (int k = 0; k < 4; ++k) {
+    // Traffic on the ring has the right of way over entering traffic.
+    net->mutable_road(ring_a[k]).priority = 1;
+    net->mutable_road(ring_b[k]).priority = 1;
+  }
+  for (int k = 0; k < 4; ++k) {
     const int n = (k + 1) % 4;
     net->connect(arm_in[k], entry[k]);
     net->connect(entry[k], ring_a[k]);

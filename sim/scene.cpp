@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/geometry.h"
+#include "sim/idm_driver.h"
 
 namespace copo::sim {
 
@@ -72,6 +73,7 @@ void Scene::clear_world() {
   episode_step_ = 0;
   next_id_ = 0;
   result_.episode_done = false;
+  counts_[0] = counts_[1] = PopulationCounts{};
 }
 
 const StepResult& Scene::reset(uint64_t seed) { return reset(seed, {}); }
@@ -113,7 +115,8 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
                                     ": no free destination");
     }
   }
-  for (size_t i = 0; i < agents_.size(); ++i) result_agent_index_.push_back(static_cast<int>(i));
+  for (size_t i = 0; i < agents_.size(); ++i)
+    if (!agents_[i].rule_based) result_agent_index_.push_back(static_cast<int>(i));
   finish_result();
   return result_;
 }
@@ -173,6 +176,9 @@ AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_
   a.spawned_now = true;
   for (int r : route) a.route_length += net.road(r).lanes[0].length();
   a.destination = destination;
+  // Mixed populations: this fraction of new vehicles is driven by the rule-based driver.
+  if (config_.idm_fraction > 0.0) a.rule_based = rng_.uniform() < config_.idm_fraction;
+  ++counts_[a.rule_based].spawned;
   agents_.push_back(a);
   id_to_index_.push_back(static_cast<int>(agents_.size()) - 1);
   return &agents_.back();
@@ -214,6 +220,15 @@ void Scene::apply_actions(std::span<const AgentAction> actions) {
     if (idx < 0 || !agents_[idx].alive()) continue;
     pending_[idx] = aa.action;
   }
+  // Rule-based vehicles take their own actions; actions sent for them are ignored.
+  bool any_rule_based = false;
+  for (const AgentState& a : agents_) any_rule_based |= a.alive() && a.rule_based;
+  if (any_rule_based) {
+    if (!idm_) idm_ = std::make_unique<IdmDriver>();
+    idm_->observe(*this);
+    for (size_t i = 0; i < agents_.size(); ++i)
+      if (agents_[i].alive() && agents_[i].rule_based) pending_[i] = idm_->act(*this, agents_[i]);
+  }
   for (size_t i = 0; i < agents_.size(); ++i) {
     AgentState& a = agents_[i];
     if (!a.alive()) continue;
@@ -249,7 +264,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
     a.last_x = a.x;
     a.last_y = a.y;
     a.last_heading = a.heading;
-    result_agent_index_.push_back(static_cast<int>(i));
+    if (!a.rule_based) result_agent_index_.push_back(static_cast<int>(i));
   }
   std::fill(vehicle_to_agent_.begin(), vehicle_to_agent_.end(), -1);
   for (size_t i = 0; i < agents_.size(); ++i) {
@@ -293,6 +308,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   // Agents that ended in this step: crashed and out-of-road ones stay as static obstacles.
   for (AgentState& a : agents_) {
     if (!a.alive() || a.termination == Termination::kNone) continue;
+    ++counts_[a.rule_based].ended[static_cast<int>(a.termination)];
     if (const Road& dest = network_->road(a.destination); dest.parking_entry) {
       if (space_taken_by_[dest.parking_space] == a.id) space_taken_by_[dest.parking_space] = -1;
     }
@@ -463,7 +479,8 @@ void Scene::respawn() {
     const double dl = rng_.uniform(-0.25, 0.25);
     if (!spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1)) continue;
     ++in_world;
-    result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
+    if (!agents_.back().rule_based)
+      result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
   }
 }
 
@@ -511,12 +528,13 @@ void Scene::finish_result() {
 void Scene::alive_agents(std::vector<AgentId>& out) const {
   out.clear();
   for (const AgentState& a : agents_)
-    if (a.alive() && a.termination == Termination::kNone) out.push_back(a.id);
+    if (a.alive() && a.termination == Termination::kNone && !a.rule_based) out.push_back(a.id);
 }
 
 int Scene::num_alive() const {
   int n = 0;
-  for (const AgentState& a : agents_) n += a.alive() && a.termination == Termination::kNone;
+  for (const AgentState& a : agents_)
+    n += a.alive() && a.termination == Termination::kNone && !a.rule_based;
   return n;
 }
 
@@ -546,7 +564,7 @@ void Scene::vehicles(std::vector<VehicleView>& out) const {
   for (const AgentState& a : agents_) {
     if (a.phase == AgentPhase::kGone) continue;
     out.push_back({a.id, a.x, a.y, a.heading, p.chassis_length, p.chassis_width, a.speed_kmh,
-                   a.phase == AgentPhase::kObstacle, a.termination});
+                   a.phase == AgentPhase::kObstacle, a.termination, a.rule_based});
   }
 }
 

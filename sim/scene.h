@@ -59,7 +59,21 @@ struct VehicleView {
   double x, y, heading, length, width, speed_kmh;
   bool obstacle;  // crashed or out of road, waiting for removal
   Termination termination;
+  bool rule_based = false;  // driven by the scene's rule-based driver, not a learning agent
 };
+
+// Per-episode tallies of one population (learning agents, or rule-based vehicles).
+struct PopulationCounts {
+  int spawned = 0;
+  int ended[5] = {0, 0, 0, 0, 0};  // by Termination
+  int total_ended() const { return ended[1] + ended[2] + ended[3] + ended[4]; }
+  double rate(Termination t) const {
+    const int n = total_ended();
+    return n > 0 ? static_cast<double>(ended[static_cast<int>(t)]) / n : 0.0;
+  }
+};
+
+class IdmDriver;
 
 // Wall-clock seconds spent in step(), split by phase (for benchmarks).
 struct SceneTimings {
@@ -109,6 +123,9 @@ class Scene {
   // Total agents spawned in this episode (ids are 0 .. spawned-1).
   int agents_spawned() const { return next_id_; }
   const SceneTimings& timings() const { return timings_; }
+  // This episode's tallies: rule_based = false for learning agents, true for the vehicles the
+  // scene's rule-based driver controls (they never appear in step results).
+  const PopulationCounts& counts(bool rule_based) const { return counts_[rule_based ? 1 : 0]; }
   void reset_timings() { timings_ = {}; }
 
  private:
@@ -153,6 +170,8 @@ class Scene {
   std::vector<int> candidates_;
   StepResult result_;
   SceneTimings timings_;
+  PopulationCounts counts_[2];
+  std::unique_ptr<IdmDriver> idm_;  // drives the rule-based vehicles
 };
 
 }  // namespace copo::sim

@@ -51,6 +51,8 @@ SceneConfig resolve_scene_config(const SceneConfig& in) {
   require(c.substeps >= 1 && c.substeps <= 100, "substeps", "must be in [1, 100]");
   require(std::isfinite(c.physics_dt) && c.physics_dt > 0 && c.physics_dt <= 0.1, "physics_dt",
           "must be in (0, 0.1] seconds");
+  require(std::isfinite(c.idm_fraction) && c.idm_fraction >= 0.0 && c.idm_fraction <= 1.0,
+          "idm_fraction", "must be in [0, 1] (got " + std::to_string(c.idm_fraction) + ")");
   const RewardConfig& r = c.reward;
   for (auto [name, v] : {std::pair{"reward.progress_weight", r.progress_weight},
                          {"reward.speed_weight", r.speed_weight},
@@ -87,6 +89,7 @@ void apply_scene_override(SceneConfig& c, const std::string& key_value) {
          c.respawn = val == "true";
        }},
       {"seed", [&] { c.seed = parse_number<uint64_t>(key, val); }},
+      {"idm_fraction", [&] { as_double(c.idm_fraction); }},
       {"reward.progress_weight", [&] { as_double(c.reward.progress_weight); }},
       {"reward.speed_weight", [&] { as_double(c.reward.speed_weight); }},
       {"reward.success_reward", [&] { as_double(c.reward.success_reward); }},

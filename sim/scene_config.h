@@ -25,6 +25,9 @@ struct SceneConfig {
   int substeps = 5;          // physics substeps per env step
   double physics_dt = 0.02;  // seconds per substep
   bool respawn = true;
+  // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
+  // they are seen and counted but are not learning agents).
+  double idm_fraction = 0.0;
   RewardConfig reward;
   uint64_t seed = 0;
 };

@@ -6,6 +6,7 @@ add_executable(copo_sim_tests
   scene_behaviour_test.cpp
   corridor_scenes_test.cpp
   parking_lot_test.cpp
+  idm_driver_test.cpp
   config_test.cpp
   random_test.cpp
 )

@@ -10,6 +10,7 @@
 
 #include "common/logging.h"
 #include "common/random.h"
+#include "sim/idm_driver.h"
 #include "sim/render/top_down_renderer.h"
 #include "sim/render/trajectory_renderer.h"
 #include "sim/render/video_writer.h"
@@ -48,8 +49,12 @@ void validate(const Flags& f) {
 
 // The actions of this step's alive agents under one of the simple policies.
 void simple_policy_actions(const Flags& f, const Scene& scene, int t,
-                           const copo::sim::RouteFollower& follower, copo::Rng& rng,
-                           std::vector<AgentAction>& actions) {
+                           const copo::sim::RouteFollower& follower, copo::sim::IdmDriver& idm,
+                           copo::Rng& rng, std::vector<AgentAction>& actions) {
+  if (f.policy == "idm") {
+    idm.act_all(scene, actions);
+    return;
+  }
   if (f.policy == "follow") {
     follower.act_all(scene, actions);
     return;
@@ -88,11 +93,12 @@ void run(const Flags& f) {
   recorded.first_step = f.steps - span + 1;
 
   copo::sim::RouteFollower follower;
+  copo::sim::IdmDriver idm;
   copo::Rng rng(f.seed ^ 0x5eedULL);
   std::vector<AgentAction> actions;
   int successes = 0, crashes = 0, out_of_road = 0;
   for (int t = 0; t < f.steps && !scene.episode_done(); ++t) {
-    simple_policy_actions(f, scene, t, follower, rng, actions);
+    simple_policy_actions(f, scene, t, follower, idm, rng, actions);
     for (const auto& a : scene.step(actions).agents) {
       successes += a.info.termination == copo::sim::Termination::kSuccess;
       crashes += a.info.termination == copo::sim::Termination::kCrash;
@@ -141,8 +147,9 @@ int main(int argc, char** argv) {
                  "roundabout | intersection | tollgate | bottleneck | parking_lot");
   app.add_option("--steps", f.steps, "env steps before the picture")->check(CLI::NonNegativeNumber);
   app.add_option("--out", f.out, "output PNG path (the trajectory plot with --trajectory)");
-  app.add_option("--policy", f.policy, "follow (lane follower) | random | sinusoid")
-      ->check(CLI::IsMember({"follow", "random", "sinusoid"}));
+  app.add_option("--policy", f.policy,
+                 "idm (rule-based driver) | follow (lane follower) | random | sinusoid")
+      ->check(CLI::IsMember({"idm", "follow", "random", "sinusoid"}));
   app.add_option("--seed", f.seed, "episode seed");
   app.add_option("--width", f.width,
                  "image width in pixels (default 1200; 1600 for --trajectory, whose dots need "
