@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job until training exists: builds, renders the Roundabout after 200 steps of the lane
-# follower, and benchmarks the Roundabout simulator (JSON on stdout).
+# The main job until training exists: builds, renders the Roundabout after 200 steps of the
+# rule-based driver (a top-down frame and a trajectory plot of steps 150-200), and benchmarks
+# the Roundabout simulator (JSON on stdout).
 # Usage: deploy/demo.sh [--scene NAME] [--out DIR]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,6 +18,8 @@ while [ $# -gt 0 ]; do
 done
 bash "$ROOT/deploy/build.sh"
 mkdir -p "$OUT"
-"$BUILD/sim/render/copo_render" --scene "$SCENE" --steps 200 --out "$OUT/$SCENE.png"
+"$BUILD/sim/render/copo_render" --scene "$SCENE" --policy idm --steps 200 --out "$OUT/$SCENE.png"
+"$BUILD/sim/render/copo_render" --scene "$SCENE" --policy idm --steps 200 --trajectory \
+  --out "$OUT/$SCENE-trajectory.png"
 "$BUILD/tests/bench/copo_sim_bench" --scene "$SCENE" --steps 2000 --json | tee "$OUT/$SCENE-bench.json"
-echo "picture: $OUT/$SCENE.png" >&2
+echo "pictures: $OUT/$SCENE.png $OUT/$SCENE-trajectory.png" >&2

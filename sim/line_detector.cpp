@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/fast_math.h"
+
 namespace copo::sim {
 namespace {
 
@@ -60,6 +62,16 @@ void LineDetector::scan(double x, double y, double heading, int n, double range,
   std::fill(out, out + n, 1.0f);
   ++query_;
   const double step = 2.0 * kPi / n;
+  if (table_rays_ != n) {
+    table_rays_ = n;
+    cos_i_.resize(n);
+    sin_i_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      cos_i_[i] = std::cos(i * step);
+      sin_i_[i] = std::sin(i * step);
+    }
+  }
+  const double ch = std::cos(heading), sh = std::sin(heading);
   const Vec2 o{x, y};
   const int x0 = std::clamp(static_cast<int>((x - range - min_x_) / cell_), 0, nx_ - 1);
   const int x1 = std::clamp(static_cast<int>((x + range - min_x_) / cell_), 0, nx_ - 1);
@@ -73,16 +85,18 @@ void LineDetector::scan(double x, double y, double heading, int n, double range,
         const Segment& s = segments_[k];
         const Vec2 a = s.a - o, b = s.b - o;
         // Rays between the bearings of the two endpoints (the short way round) can hit it.
-        const double ba = std::atan2(a.y, a.x) - heading;
-        const double delta = wrap_angle(std::atan2(b.y, b.x) - heading - ba);
-        const double lo = ba + std::min(0.0, delta) - 1e-9, hi = ba + std::max(0.0, delta) + 1e-9;
+        // Bearings relative to the heading (fast_atan2 errs by < 1e-5 rad; the margin covers it).
+        const double ba = fast_atan2(a.y * ch - a.x * sh, a.x * ch + a.y * sh);
+        const double delta = wrap_angle(fast_atan2(b.y * ch - b.x * sh, b.x * ch + b.y * sh) - ba);
+        const double lo = ba + std::min(0.0, delta) - 1e-4, hi = ba + std::max(0.0, delta) + 1e-4;
         const int j0 = static_cast<int>(std::ceil(-hi / step));
         int j1 = static_cast<int>(std::floor(-lo / step));
         if (j1 - j0 >= n) j1 = j0 + n - 1;
         const Vec2 e = b - a;
         for (int j = j0; j <= j1; ++j) {
           const int i = ((j % n) + n) % n;
-          const Vec2 d = unit_vector(heading - i * step);
+          // Ray i: the heading turned clockwise by i steps.
+          const Vec2 d{ch * cos_i_[i] + sh * sin_i_[i], sh * cos_i_[i] - ch * sin_i_[i]};
           const double den = d.cross(e);
           if (std::abs(den) < 1e-12) continue;
           const double t = a.cross(e) / den;

@@ -30,6 +30,9 @@ class LineDetector {
   std::vector<std::vector<int>> cells_;
   mutable std::vector<int> stamp_;  // per segment: last query that visited it
   mutable int query_ = 0;
+  // cos / sin of i * 2 pi / n for the ray counts seen so far (n -> table).
+  mutable int table_rays_ = 0;
+  mutable std::vector<double> cos_i_, sin_i_;
 };
 
 }  // namespace copo::sim
