@@ -8,23 +8,13 @@
 namespace copo::sim {
 namespace {
 
-SceneConfig lone(const std::string& scene) {
-  SceneConfig c;
-  c.scene = scene;
-  c.respawn = false;
-  return c;
-}
-
-const AgentStep* find(const StepResult& r, AgentId id) {
-  for (const auto& a : r.agents)
-    if (a.id == id) return &a;
-  return nullptr;
-}
+using test::find_step;
+using test::lone_config;
 
 // Drives agent 0 along lane `lane` of the Tollgate at `speed_kmh`; when `wait` is set it stops
 // inside the toll block until the wait flag is up. Returns the agent's last step.
 AgentStep drive_tollgate(int lane, double speed_kmh, bool wait, std::vector<float>* block_rewards) {
-  Scene scene(lone("tollgate"));
+  Scene scene(lone_config("tollgate"));
   const int entry = test::find_road(scene.network(), "east_entry");
   ManualSpawn spawn{entry, lane, 40.0, 0.0, 0.0, speed_kmh / 3.6, -1};
   scene.reset(1, {&spawn, 1});
@@ -32,13 +22,13 @@ AgentStep drive_tollgate(int lane, double speed_kmh, bool wait, std::vector<floa
   const int flag_inside = scene.obs_dim() - 2, flag_waited = scene.obs_dim() - 1;
   for (int t = 0; t < 2000; ++t) {
     const StepResult& last = scene.last();
-    const AgentStep* me = find(last, 0);
+    const AgentStep* me = find_step(last, 0);
     if (!me || me->done) return me ? *me : AgentStep{};
     Action act = follower.act(scene, 0);
     if (wait && me->obs[flag_inside] > 0.5f && me->obs[flag_waited] < 0.5f) act.throttle = -1.0f;
     std::vector<AgentAction> acts = {{0, act}};
     const StepResult& r = scene.step(acts);
-    const AgentStep* now = find(r, 0);
+    const AgentStep* now = find_step(r, 0);
     if (now && block_rewards && now->obs[flag_inside] > 0.5f && !now->done)
       block_rewards->push_back(now->reward);
     if (now && now->done) return *now;
@@ -72,7 +62,7 @@ TEST(Tollgate, DrivingIntoABoothIsACrash) {
 }
 
 TEST(Tollgate, BoothsAreSeenByTheLidar) {
-  Scene scene(lone("tollgate"));
+  Scene scene(lone_config("tollgate"));
   const int block = test::find_road(scene.network(), "east_toll_block");
   // Parked in gate lane 2 at the block's entrance: booths on lanes 1 and 3 beside it.
   ManualSpawn spawn{block, 2, 1.0, 0.0, 0.0, 0.0, -1};
@@ -86,7 +76,7 @@ TEST(Tollgate, BoothsAreSeenByTheLidar) {
 
 TEST(Bottleneck, SteeringOutOfTheNeckIsOutOfRoad) {
   for (float steer : {1.0f, -1.0f}) {
-    Scene scene(lone("bottleneck"));
+    Scene scene(lone_config("bottleneck"));
     const int neck = test::find_road(scene.network(), "east_neck");
     ManualSpawn spawn{neck, 0, 2.0, 0.0, 0.0, 6.0, -1};
     scene.reset(1, {&spawn, 1});
@@ -94,7 +84,7 @@ TEST(Bottleneck, SteeringOutOfTheNeckIsOutOfRoad) {
     for (int t = 0; t < 50 && !end; ++t) {
       std::vector<AgentAction> acts = {{0, {steer, 0.3f}}};
       const StepResult& r = scene.step(acts);
-      if (const AgentStep* a = find(r, 0); a && a->done) end = a;
+      if (const AgentStep* a = find_step(r, 0); a && a->done) end = a;
     }
     ASSERT_NE(end, nullptr);
     EXPECT_EQ(end->info.termination, Termination::kOutOfRoad);
@@ -103,7 +93,7 @@ TEST(Bottleneck, SteeringOutOfTheNeckIsOutOfRoad) {
 }
 
 TEST(Bottleneck, FollowerMergesThroughTheNeck) {
-  Scene scene(lone("bottleneck"));
+  Scene scene(lone_config("bottleneck"));
   const int entry = test::find_road(scene.network(), "west_entry");
   for (int lane : {0, 3}) {
     ManualSpawn spawn{entry, lane, 10.0, 0.0, 0.0, 0.0, -1};
@@ -113,7 +103,7 @@ TEST(Bottleneck, FollowerMergesThroughTheNeck) {
     std::vector<AgentAction> acts;
     for (int t = 0; t < 1000 && !end; ++t) {
       follower.act_all(scene, acts);
-      if (const AgentStep* a = find(scene.step(acts), 0); a && a->done) end = a;
+      if (const AgentStep* a = find_step(scene.step(acts), 0); a && a->done) end = a;
     }
     ASSERT_NE(end, nullptr);
     EXPECT_EQ(end->info.termination, Termination::kSuccess)
@@ -122,7 +112,7 @@ TEST(Bottleneck, FollowerMergesThroughTheNeck) {
 }
 
 TEST(CorridorScenes, SideDetectorSeesTheRoadEdges) {
-  Scene scene(lone("bottleneck"));
+  Scene scene(lone_config("bottleneck"));
   const int entry = test::find_road(scene.network(), "east_entry");
   // Lane 1 of 4, centred: the yellow line is 1.5 lanes to the left, the white edge 2.5 to the
   // right. The side detector has 4 rays: ray 1 points right, ray 3 left (50 m range).

@@ -101,14 +101,10 @@ TEST(ParkingLot, SuccessfulParkerFreesItsSpace) {
     ManualSpawn spawn{west_in, 0, 4.0, 0.0, 0.0, 0.0, net.parking_entry_road(k)};
     scene.reset(1, {&spawn, 1});
     EXPECT_EQ(scene.parking_space_holder(k), 0);
-    const AgentStep* end = nullptr;
-    std::vector<AgentAction> acts;
-    for (int t = 0; t < 600 && !end; ++t) {
-      follower.act_all(scene, acts);
-      for (const auto& a : scene.step(acts).agents)
-        if (a.id == 0 && a.done) end = &a;
-    }
-    ASSERT_NE(end, nullptr);
+    const auto end = test::drive_until_done(
+        scene, 0, 600,
+        [&](const Scene& s, std::vector<AgentAction>& a) { follower.act_all(s, a); });
+    ASSERT_TRUE(end.has_value());
     EXPECT_EQ(end->info.termination, Termination::kSuccess)
         << "space " << k + 1 << ": " << termination_name(end->info.termination);
     EXPECT_EQ(end->reward, 10.0f);
@@ -124,14 +120,10 @@ TEST(ParkingLot, AgentLeavesItsSpaceForAnExit) {
   for (const char* exit : {"west_out", "north_out", "south_out"}) {
     ManualSpawn spawn{out, 0, 4.0, 0.0, 0.0, 0.0, test::find_road(net, exit)};
     scene.reset(2, {&spawn, 1});
-    const AgentStep* end = nullptr;
-    std::vector<AgentAction> acts;
-    for (int t = 0; t < 600 && !end; ++t) {
-      follower.act_all(scene, acts);
-      for (const auto& a : scene.step(acts).agents)
-        if (a.id == 0 && a.done) end = &a;
-    }
-    ASSERT_NE(end, nullptr);
+    const auto end = test::drive_until_done(
+        scene, 0, 600,
+        [&](const Scene& s, std::vector<AgentAction>& a) { follower.act_all(s, a); });
+    ASSERT_TRUE(end.has_value());
     EXPECT_EQ(end->info.termination, Termination::kSuccess)
         << exit << ": " << termination_name(end->info.termination);
   }

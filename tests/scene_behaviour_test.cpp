@@ -8,18 +8,8 @@
 namespace copo::sim {
 namespace {
 
-SceneConfig lone_config(const std::string& scene) {
-  SceneConfig c;
-  c.scene = scene;
-  c.respawn = false;
-  return c;
-}
-
-const AgentStep* find(const StepResult& r, AgentId id) {
-  for (const auto& a : r.agents)
-    if (a.id == id) return &a;
-  return nullptr;
-}
+using test::find_step;
+using test::lone_config;
 
 TEST(SceneBehaviour, HeadOnPairCrashes) {
   Scene scene(lone_config("roundabout"));
@@ -31,8 +21,10 @@ TEST(SceneBehaviour, HeadOnPairCrashes) {
   float r0 = 0, r1 = 0;
   for (int t = 0; t < 100 && (t0 == Termination::kNone || t1 == Termination::kNone); ++t) {
     const StepResult& r = scene.step(full);
-    if (const AgentStep* a = find(r, 0); a && a->done) t0 = a->info.termination, r0 = a->reward;
-    if (const AgentStep* a = find(r, 1); a && a->done) t1 = a->info.termination, r1 = a->reward;
+    if (const AgentStep* a = find_step(r, 0); a && a->done)
+      t0 = a->info.termination, r0 = a->reward;
+    if (const AgentStep* a = find_step(r, 1); a && a->done)
+      t1 = a->info.termination, r1 = a->reward;
   }
   EXPECT_EQ(t0, Termination::kCrash);
   EXPECT_EQ(t1, Termination::kCrash);
@@ -54,7 +46,7 @@ TEST_P(LeaveRoad, HardSteeringIsOutOfRoad) {
   const AgentStep* end = nullptr;
   for (int t = 0; t < 100 && !end; ++t) {
     const StepResult& r = scene.step(act);
-    if (const AgentStep* a = find(r, 0); a && a->done) end = a;
+    if (const AgentStep* a = find_step(r, 0); a && a->done) end = a;
   }
   ASSERT_NE(end, nullptr);
   EXPECT_EQ(end->info.termination, Termination::kOutOfRoad);
@@ -102,7 +94,7 @@ TEST_P(ReachDestination, FollowerSucceedsToEveryArm) {
       for (; t < 1000 && !end; ++t) {
         follower.act_all(scene, act);
         const StepResult& r = scene.step(act);
-        const AgentStep* a = find(r, 0);
+        const AgentStep* a = find_step(r, 0);
         ASSERT_NE(a, nullptr);
         if (a->done)
           end = a;

@@ -2,6 +2,8 @@
 // Helpers shared by the simulator tests.
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "common/vec2.h"
@@ -45,6 +47,33 @@ inline std::vector<double> brute_force_lidar(Vec2 o, double heading, int rays, d
     }
   }
   return out;
+}
+
+// A scene config without respawning, for hand-placed agents.
+inline sim::SceneConfig lone_config(const std::string& scene) {
+  sim::SceneConfig c;
+  c.scene = scene;
+  c.respawn = false;
+  return c;
+}
+
+inline const sim::AgentStep* find_step(const sim::StepResult& r, sim::AgentId id) {
+  for (const auto& a : r.agents)
+    if (a.id == id) return &a;
+  return nullptr;
+}
+
+// Steps `scene` with `policy` (a callable filling a vector of actions) until agent `id` is done
+// or `max_steps` pass; returns its last step, or nullopt when it never ended.
+template <typename Policy>
+std::optional<sim::AgentStep> drive_until_done(sim::Scene& scene, sim::AgentId id, int max_steps,
+                                               Policy&& policy) {
+  std::vector<sim::AgentAction> acts;
+  for (int t = 0; t < max_steps; ++t) {
+    policy(scene, acts);
+    if (const sim::AgentStep* a = find_step(scene.step(acts), id); a && a->done) return *a;
+  }
+  return std::nullopt;
 }
 
 inline int find_road(const sim::RoadNetwork& net, const std::string& name) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 #include <vector>
 
 #include "sim/scene_catalog.h"
@@ -69,6 +70,14 @@ PictureFrame fit_network(const sim::RoadNetwork& net, int width_px, double margi
   const double scale = width_px / world_w;
   const int height_px = static_cast<int>(std::ceil(world_h * scale));
   return {WorldView{scale, b.min_x, b.max_y, margin}, width_px, height_px};
+}
+
+void finish_png(cairo_surface_t* surface, cairo_t* cr, const std::string& path) {
+  cairo_destroy(cr);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error("cannot write PNG '" + path + "': " + cairo_status_to_string(status));
 }
 
 void paint_road_network(cairo_t* cr, const WorldView& v, const sim::RoadNetwork& net) {

@@ -4,6 +4,8 @@
 // the centre line).
 #include <cairo.h>
 
+#include <string>
+
 #include "sim/road_network.h"
 
 namespace copo::render {
@@ -24,6 +26,10 @@ struct PictureFrame {
 // The frame that fits the whole network, its sidewalks and `margin_m` around them into an image
 // `width_px` wide (the height follows the network's aspect ratio).
 PictureFrame fit_network(const sim::RoadNetwork& net, int width_px, double margin_m);
+
+// Releases the drawing context, writes the surface to `path` and releases it; throws
+// std::runtime_error naming the path when the PNG cannot be written.
+void finish_png(cairo_surface_t* surface, cairo_t* cr, const std::string& path);
 
 // Sidewalks, then the road surface, then the lane lines on top.
 void paint_road_network(cairo_t* cr, const WorldView& view, const sim::RoadNetwork& net);

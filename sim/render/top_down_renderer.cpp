@@ -42,11 +42,7 @@ void render_scene_png(const sim::Scene& scene, const std::string& path, const Re
                               std::to_string(scene.agents_spawned());
   cairo_show_text(cr, caption.c_str());
 
-  cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cannot write PNG '" + path + "': " + cairo_status_to_string(status));
+  finish_png(surface, cr, path);
 }
 
 }  // namespace copo::render

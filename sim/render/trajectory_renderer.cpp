@@ -129,11 +129,7 @@ void render_trajectory_png(const sim::RoadNetwork& net, const TrajectoryWindow& 
   }
   paint_legend(cr, net, w, frame.width_px, dot_px);
 
-  cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cannot write PNG '" + path + "': " + cairo_status_to_string(status));
+  finish_png(surface, cr, path);
 }
 
 }  // namespace copo::render
