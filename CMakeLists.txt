@@ -28,6 +28,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_subdirectory(common)
 add_subdirectory(sim)
+add_subdirectory(learner)
 
 if(COPO_BUILD_TESTS)
   enable_testing()

@@ -15,6 +15,14 @@ target_link_libraries(copo_sim_tests PRIVATE copo_sim copo_common GTest::gtest_m
 include(GoogleTest)
 gtest_discover_tests(copo_sim_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(copo_learner_tests
+  nn_test.cpp
+  ppo_losses_test.cpp
+  gae_test.cpp
+)
+target_link_libraries(copo_learner_tests PRIVATE copo_learner GTest::gtest_main)
+gtest_discover_tests(copo_learner_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(bench)
 
 add_test(NAME tools_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_smoke_test.sh ${PROJECT_BINARY_DIR})
