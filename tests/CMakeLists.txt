@@ -19,6 +19,7 @@ add_executable(copo_learner_tests
   nn_test.cpp
   ppo_losses_test.cpp
   gae_test.cpp
+  copo_trainer_test.cpp
 )
 target_link_libraries(copo_learner_tests PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(copo_learner_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,287 @@
+#include "learner/copo_trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "learner/gae.h"
+#include "learner/ppo_losses.h"
+
+namespace copo::learner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Columns `idx[begin..end)` of m.
+template <typename M>
+M gather_cols(const M& m, const std::vector<int>& idx, size_t begin, size_t end) {
+  M out(m.rows(), static_cast<int>(end - begin));
+  for (size_t k = begin; k < end; ++k) out.col(static_cast<int>(k - begin)) = m.col(idx[k]);
+  return out;
+}
+
+Vec<float> gather(const Vec<float>& v, const std::vector<int>& idx, size_t begin, size_t end) {
+  Vec<float> out(static_cast<int>(end - begin));
+  for (size_t k = begin; k < end; ++k) out(static_cast<int>(k - begin)) = v(idx[k]);
+  return out;
+}
+
+void shuffle(std::vector<int>& idx, Rng& rng) {
+  for (size_t i = idx.size(); i > 1; --i) std::swap(idx[i - 1], idx[rng.uniform_int(i)]);
+}
+
+}  // namespace
+
+StreamTargets compute_stream_targets(const Batch& batch, int stream, const Vec<float>& values,
+                                     const Vec<float>& bootstrap_values, double gamma,
+                                     double lambda) {
+  StreamTargets t;
+  t.values = values;
+  t.advantages.resize(batch.size());
+  t.targets.resize(batch.size());
+  const Vec<float>& r = batch.rewards[stream];
+  for (const Segment& s : batch.segments) {
+    const float boot = s.terminated ? 0.0f : bootstrap_values(s.bootstrap);
+    compute_gae<float>(std::span<const float>(r.data() + s.start, s.length),
+                       std::span<const float>(values.data() + s.start, s.length), boot, gamma,
+                       lambda, std::span<float>(t.advantages.data() + s.start, s.length),
+                       std::span<float>(t.targets.data() + s.start, s.length));
+  }
+  return t;
+}
+
+Vec<float> standardize(const Vec<float>& x, double* mean_out, double* std_out) {
+  const double n = std::max<double>(1.0, static_cast<double>(x.size()));
+  double mean = 0.0;
+  for (int i = 0; i < x.size(); ++i) mean += x(i);
+  mean /= n;
+  double var = 0.0;
+  for (int i = 0; i < x.size(); ++i) var += (x(i) - mean) * (x(i) - mean);
+  const double sd = std::sqrt(var / n);
+  if (mean_out) *mean_out = mean;
+  if (std_out) *std_out = sd;
+  const double denom = std::max(1e-4, sd);
+  Vec<float> out(x.size());
+  for (int i = 0; i < x.size(); ++i) out(i) = static_cast<float>((x(i) - mean) / denom);
+  return out;
+}
+
+void lcf_objective_gradient(const LcfDistribution& lcf, const Vec<float>& adv_i,
+                            const Vec<float>& adv_n, const std::vector<double>& eps,
+                            const std::vector<int>& index, double m, double s_d, double* d_p,
+                            double* d_q, double* objective) {
+  const double mu = lcf.mean(), sigma = lcf.stddev(), half_pi = 0.5 * kPi;
+  const double denom = std::max(1e-4, s_d);
+  double d_mu = 0.0, d_sigma = 0.0, obj = 0.0;
+  for (size_t k = 0; k < index.size(); ++k) {
+    const int i = index[k];
+    const double x = (mu + sigma * eps[k]) * half_pi;
+    const double ai = adv_i(i), an = adv_n(i);
+    obj += (std::cos(x) * ai + std::sin(x) * an - m) / denom;
+    const double d_x = (-std::sin(x) * ai + std::cos(x) * an) / denom;
+    d_mu += d_x * half_pi;
+    d_sigma += d_x * eps[k] * half_pi;
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(index.size()));
+  *d_p = d_mu / n * lcf.dmean_dp();
+  *d_q = d_sigma / n * lcf.dstd_dq();
+  if (objective) *objective = obj / n;
+}
+
+CopoTrainer::CopoTrainer(const TrainConfig& config)
+    : config_(config),
+      collector_(std::make_unique<RolloutCollector>(config)),
+      policy_({collector_->obs_dim(), config.hidden, config.hidden, 4}),
+      lcf_adam_(2, {config.lcf_lr, 0.9, 0.999, 1e-8}),
+      kl_coef_(config.kl_coef),
+      rng_(config.seed ^ 0x7EA1ULL) {
+  validate(config_);
+  Rng init(config.seed);
+  policy_.init_normc(init, 1.0, 0.01);
+  for (int s = 0; s < 3; ++s) {
+    values_.emplace_back(std::vector<int>{collector_->obs_dim(), config.hidden, config.hidden, 1});
+    values_.back().init_normc(init, 1.0, 0.01);
+  }
+  adams_.emplace_back(policy_.num_params(), nn::Adam<float>::Options{config.lr});
+  for (int s = 0; s < 3; ++s)
+    adams_.emplace_back(values_[s].num_params(), nn::Adam<float>::Options{config.lr});
+  lcf_.p = std::atanh(config.lcf_init_degrees / 90.0);
+  lcf_.q = std::log(config.lcf_init_std);
+}
+
+void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]) {
+  nn::Mlp<float>::Workspace ws;
+  for (int s = 0; s < 3; ++s) {
+    out[s] = values_[s].forward(b.obs, ws).row(0).transpose();
+    if (b.bootstrap_obs.cols() > 0)
+      boot[s] = values_[s].forward(b.bootstrap_obs, ws).row(0).transpose();
+    else
+      boot[s].resize(0);
+  }
+}
+
+IterationStats CopoTrainer::train_iteration() {
+  const auto t0 = Clock::now();
+  collector_->collect(policy_, lcf_, batch_);
+  const auto t1 = Clock::now();
+  IterationStats st = update(batch_);
+  const auto t2 = Clock::now();
+  env_steps_ += batch_.env_steps;
+  agent_steps_ += batch_.size();
+  ++iteration_;
+  st.iteration = iteration_;
+  st.env_steps = env_steps_;
+  st.agent_steps = agent_steps_;
+  st.batch_agent_steps = batch_.size();
+  st.metrics = batch_.metrics;
+  st.sample_seconds = std::chrono::duration<double>(t1 - t0).count();
+  st.update_seconds = std::chrono::duration<double>(t2 - t1).count();
+  return st;
+}
+
+IterationStats CopoTrainer::update(const Batch& b) {
+  IterationStats st;
+  const int n = b.size();
+  if (n == 0) return st;
+  const bool copo = config_.uses_lcf();
+  const nn::Mlp<float> old_policy = policy_;
+  nn::Mlp<float>::Workspace ws;
+  const Mat<float> old_out = policy_.forward(b.obs, ws);
+
+  Vec<float> v[3], vb[3];
+  predict_values(b, v, vb);
+  const double gammas[3] = {config_.gamma_individual, config_.gamma_neighbourhood,
+                            config_.gamma_global};
+  StreamTargets t[3];
+  for (int s = 0; s < 3; ++s)
+    t[s] = compute_stream_targets(b, s, v[s], vb[s], gammas[s], config_.lambda);
+
+  // The policy's advantage: A^I for IPO; the coordinated A^C = cos(phi) A^I + sin(phi) A^N for
+  // CoPO, standardised over the batch (its raw mean and std feed the LCF step).
+  double m = 0.0, s_d = 1.0;
+  Vec<float> adv;
+  if (copo) {
+    Vec<float> coordinated(n);
+    for (int i = 0; i < n; ++i) {
+      const double phi = LcfDistribution::angle(b.lcf(i));
+      coordinated(i) = static_cast<float>(std::cos(phi) * t[kIndividual].advantages(i) +
+                                          std::sin(phi) * t[kNeighbourhood].advantages(i));
+    }
+    adv = standardize(coordinated, &m, &s_d);
+  } else {
+    adv = standardize(t[kIndividual].advantages);
+  }
+
+  std::vector<int> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  const int streams = copo ? 3 : 1;
+  double kl_sum = 0.0, clip_sum = 0.0, ploss_sum = 0.0, vloss_sum[3] = {0, 0, 0};
+  int minibatches = 0;
+  Mat<float> d_out;
+  Vec<float> d_v;
+  for (int epoch = 0; epoch < config_.sgd_epochs; ++epoch) {
+    shuffle(idx, rng_);
+    const bool last_epoch = epoch + 1 == config_.sgd_epochs;
+    for (size_t begin = 0; begin < idx.size(); begin += config_.minibatch) {
+      const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
+      const Mat<float> obs = gather_cols(b.obs, idx, begin, end);
+      const Mat<float> act = gather_cols(b.actions, idx, begin, end);
+      const Mat<float> old = gather_cols(old_out, idx, begin, end);
+      const Vec<float> logp_b = gather(b.logp, idx, begin, end), a = gather(adv, idx, begin, end);
+      policy_.zero_grad();
+      const PolicyLossStats ps = ppo_policy_loss<float>(policy_.forward(obs, ws), old, act, logp_b,
+                                                        a, config_.clip, kl_coef_, d_out);
+      policy_.backward(d_out, ws);
+      adams_[0].step(policy_.params(), policy_.grads());
+      for (int s = 0; s < streams; ++s) {
+        values_[s].zero_grad();
+        const Vec<float> pred = values_[s].forward(obs, ws).row(0).transpose();
+        const double vl =
+            clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
+                                      gather(t[s].targets, idx, begin, end), config_.vf_clip, d_v);
+        values_[s].backward(d_v.transpose(), ws);
+        adams_[1 + s].step(values_[s].params(), values_[s].grads());
+        if (last_epoch) vloss_sum[s] += vl;
+      }
+      if (last_epoch) {
+        kl_sum += ps.mean_kl;
+        clip_sum += ps.clip_fraction;
+        ploss_sum += ps.loss;
+        ++minibatches;
+      }
+    }
+  }
+  st.mean_kl = kl_sum / std::max(1, minibatches);
+  st.clip_fraction = clip_sum / std::max(1, minibatches);
+  st.policy_loss = ploss_sum / std::max(1, minibatches);
+  for (int s = 0; s < 3; ++s) st.value_loss[s] = vloss_sum[s] / std::max(1, minibatches);
+  // Adaptive KL coefficient.
+  kl_coef_ = adapt_kl_coef(kl_coef_, st.mean_kl, config_.kl_target);
+  st.kl_coef = kl_coef_;
+
+  if (config_.algorithm == Algorithm::kCopo && config_.lcf_epochs > 0) {
+    const Vec<float> adv_g = standardize(t[kGlobal].advantages);
+    st.lcf_s = update_lcf(b, old_policy, t[kIndividual].advantages, t[kNeighbourhood].advantages,
+                          adv_g, m, s_d);
+  }
+  st.lcf_mean_deg = lcf_.mean_degrees();
+  st.lcf_std_deg = lcf_.stddev_degrees();
+  return st;
+}
+
+double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
+                               const Vec<float>& adv_i, const Vec<float>& adv_n,
+                               const Vec<float>& adv_g_std, double m, double s_d) {
+  const int n = b.size();
+  nn::Mlp<float>::Workspace ws;
+  // g2: gradient of mean log pi_old(a | o) at the old parameters.
+  nn::Mlp<float> old = old_policy;
+  old.zero_grad();
+  const Mat<float> out_old = old.forward(b.obs, ws);
+  Mat<float> d_logp(4, n);
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < 2; ++k) {
+      const float inv_var = std::exp(-2.0f * out_old(2 + k, j));
+      const float diff = b.actions(k, j) - out_old(k, j);
+      d_logp(k, j) = diff * inv_var / n;
+      d_logp(2 + k, j) = (diff * diff * inv_var - 1.0f) / n;
+    }
+  }
+  old.backward(d_logp, ws);
+  // g1: gradient of the clipped surrogate with the standardised global advantage at the new
+  // parameters (the loss is its negative, with no KL term).
+  nn::Mlp<float> fresh = policy_;
+  fresh.zero_grad();
+  Mat<float> d_out;
+  const Mat<float> out_old_copy = out_old;
+  ppo_policy_loss<float>(fresh.forward(b.obs, ws), out_old_copy, b.actions, b.logp, adv_g_std,
+                         config_.clip, 0.0, d_out);
+  fresh.backward(d_out, ws);
+  double s = 0.0;
+  for (size_t i = 0; i < fresh.num_params(); ++i)
+    s += -static_cast<double>(fresh.grads()[i]) * static_cast<double>(old.grads()[i]);
+  // Ascend s * d mean(A_hat) / d(p, q) with Adam: minimise -s * mean(A_hat).
+  std::vector<int> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::vector<double> eps;
+  std::vector<int> mb;
+  for (int epoch = 0; epoch < config_.lcf_epochs; ++epoch) {
+    shuffle(idx, rng_);
+    for (size_t begin = 0; begin < idx.size(); begin += config_.minibatch) {
+      const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
+      mb.assign(idx.begin() + begin, idx.begin() + end);
+      eps.resize(mb.size());
+      for (double& e : eps) e = rng_.normal();
+      double d_p, d_q;
+      lcf_objective_gradient(lcf_, adv_i, adv_n, eps, mb, m, s_d, &d_p, &d_q);
+      std::vector<double> params = {lcf_.p, lcf_.q}, grads = {-s * d_p, -s * d_q};
+      lcf_adam_.step(params, grads);
+      lcf_.p = params[0];
+      lcf_.q = params[1];
+    }
+  }
+  return s;
+}
+
+}  // namespace copo::learner

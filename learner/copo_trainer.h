@@ -1,0 +1,90 @@
+#pragma once
+// One learner: the shared policy, the individual / neighbourhood / global value networks, one
+// Adam per network (equivalent to one Adam over all, Adam being element-wise), the LCF
+// distribution with its own Adam, and the adaptive KL coefficient. train_iteration() samples a
+// batch with the RolloutCollector and runs the PPO (IPO) or CoPO update on it.
+#include <memory>
+#include <vector>
+
+#include "common/nn/adam.h"
+#include "common/nn/mlp.h"
+#include "learner/lcf.h"
+#include "learner/rollout.h"
+#include "learner/train_config.h"
+
+namespace copo::learner {
+
+struct IterationStats {
+  long iteration = 0;
+  long env_steps = 0;    // total so far
+  long agent_steps = 0;  // total so far
+  long batch_agent_steps = 0;
+  EpisodeMetrics metrics;
+  double policy_loss = 0, value_loss[3] = {0, 0, 0}, mean_kl = 0, kl_coef = 0, clip_fraction = 0;
+  double lcf_mean_deg = 0, lcf_std_deg = 0, lcf_s = 0;
+  double sample_seconds = 0, update_seconds = 0;
+};
+
+// Advantages and value targets of a batch for one stream, from the value net's predictions.
+struct StreamTargets {
+  Vec<float> values, advantages, targets;
+};
+
+// GAE over every segment of `batch` for one reward stream.
+StreamTargets compute_stream_targets(const Batch& batch, int stream, const Vec<float>& values,
+                                     const Vec<float>& bootstrap_values, double gamma,
+                                     double lambda);
+
+// (x - mean) / max(1e-4, std); returns the raw mean and std through the pointers.
+Vec<float> standardize(const Vec<float>& x, double* mean = nullptr, double* stddev = nullptr);
+
+// The LCF objective's gradient: d mean(A_hat) / d(p, q) with A_hat_i = (cos x_i A^I_i +
+// sin x_i A^N_i - m) / s_d and x_i = (mu + sigma eps_i) pi / 2 (reparameterised).
+void lcf_objective_gradient(const LcfDistribution& lcf, const Vec<float>& adv_i,
+                            const Vec<float>& adv_n, const std::vector<double>& eps,
+                            const std::vector<int>& index, double m, double s_d, double* d_p,
+                            double* d_q, double* objective = nullptr);
+
+// Adaptive KL coefficient: x1.5 when the mean KL exceeds twice the target, x0.5 below half.
+inline double adapt_kl_coef(double coef, double mean_kl, double target) {
+  if (mean_kl > 2.0 * target) return coef * 1.5;
+  if (mean_kl < 0.5 * target) return coef * 0.5;
+  return coef;
+}
+
+class CopoTrainer {
+ public:
+  explicit CopoTrainer(const TrainConfig& config);
+  IterationStats train_iteration();
+
+  // Runs the update on a given batch (tests); returns the stats of the update.
+  IterationStats update(const Batch& batch);
+
+  const TrainConfig& config() const { return config_; }
+  nn::Mlp<float>& policy() { return policy_; }
+  nn::Mlp<float>& value(int stream) { return values_[stream]; }
+  LcfDistribution& lcf() { return lcf_; }
+  double kl_coef() const { return kl_coef_; }
+  long env_steps() const { return env_steps_; }
+  long iteration() const { return iteration_; }
+  RolloutCollector& collector() { return *collector_; }
+
+ private:
+  void predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]);
+  double update_lcf(const Batch& b, const nn::Mlp<float>& old_policy, const Vec<float>& adv_i,
+                    const Vec<float>& adv_n, const Vec<float>& adv_g_std, double m, double s_d);
+
+  TrainConfig config_;
+  std::unique_ptr<RolloutCollector> collector_;
+  nn::Mlp<float> policy_;
+  std::vector<nn::Mlp<float>> values_;
+  std::vector<nn::Adam<float>> adams_;  // policy, then the three value nets
+  LcfDistribution lcf_;
+  nn::Adam<double> lcf_adam_;
+  double kl_coef_;
+  Rng rng_;
+  long env_steps_ = 0, agent_steps_ = 0, iteration_ = 0;
+  Batch batch_;
+};
+
+}  // namespace copo::learner

@@ -1,0 +1,187 @@
+#include "learner/rollout.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace copo::learner {
+
+RolloutCollector::RolloutCollector(const TrainConfig& config)
+    : config_(config), rng_(config.seed ^ 0xC0C0ULL), episode_seed_(config.seed * 1000003ULL) {
+  scene_ = std::make_unique<sim::Scene>(config_.scene);
+  obs_dim_ = scene_->obs_dim() + (config_.uses_lcf() ? 1 : 0);
+}
+
+void RolloutCollector::set_num_agents(int n) {
+  if (n == config_.scene.num_agents) return;
+  config_.scene.num_agents = n;
+  scene_ = std::make_unique<sim::Scene>(config_.scene);
+  pending_.clear();
+  episode_running_ = false;
+}
+
+void RolloutCollector::observation(const sim::AgentStep& a, float* out) const {
+  const int d = scene_->obs_dim();
+  std::copy(a.obs, a.obs + d, out);
+  if (config_.uses_lcf()) out[d] = LcfDistribution::feature(pending_.at(a.id).u);
+}
+
+void RolloutCollector::adopt_new_agents(const sim::StepResult& r, const LcfDistribution& lcf) {
+  for (const sim::AgentStep& a : r.agents) {
+    if (!a.spawned) continue;
+    Pending& p = pending_[a.id];
+    p.u = config_.uses_lcf() ? lcf.sample(rng_) : 0.0;
+  }
+}
+
+void RolloutCollector::start_episode(const LcfDistribution& lcf) {
+  pending_.clear();
+  const sim::StepResult& r = scene_->reset(episode_seed_++);
+  adopt_new_agents(r, lcf);
+  episode_running_ = true;
+}
+
+void RolloutCollector::flush(sim::AgentId id, bool terminated, Batch& out,
+                             const float* bootstrap_obs) {
+  auto it = pending_.find(id);
+  if (it == pending_.end()) return;
+  Pending& p = it->second;
+  if (!p.records.empty()) {
+    Segment seg;
+    seg.start = static_cast<int>(logp_.size());
+    seg.length = static_cast<int>(p.records.size());
+    seg.terminated = terminated;
+    for (const Record& rec : p.records) {
+      obs_.insert(obs_.end(), rec.obs.begin(), rec.obs.end());
+      actions_.push_back(rec.action[0]);
+      actions_.push_back(rec.action[1]);
+      logp_.push_back(rec.logp);
+      for (int s = 0; s < 3; ++s) rewards_[s].push_back(rec.reward[s]);
+      lcf_.push_back(static_cast<float>(p.u));
+    }
+    if (!terminated) {
+      seg.bootstrap = static_cast<int>(boot_.size() / obs_dim_);
+      boot_.insert(boot_.end(), bootstrap_obs, bootstrap_obs + obs_dim_);
+    }
+    out.segments.push_back(seg);
+    p.records.clear();
+  }
+  if (terminated) pending_.erase(it);
+}
+
+void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistribution& lcf,
+                               Batch& out) {
+  out.segments.clear();
+  out.metrics = {};
+  out.env_steps = 0;
+  obs_.clear();
+  actions_.clear();
+  logp_.clear();
+  for (auto& r : rewards_) r.clear();
+  lcf_.clear();
+  boot_.clear();
+  if (!episode_running_) start_episode(lcf);
+
+  Mat<float> x;
+  std::vector<sim::AgentAction> actions;
+  std::vector<const sim::AgentStep*> acted;
+  std::vector<float> acted_reward;
+  std::unordered_map<sim::AgentId, int> column_of;
+  for (int t = 0; t < config_.env_steps_per_batch; ++t) {
+    const sim::StepResult& last = scene_->last();
+    // Batched policy forward over the alive agents.
+    int n = 0;
+    for (const auto& a : last.agents) n += !a.done;
+    x.resize(obs_dim_, n);
+    column_of.clear();
+    int c = 0;
+    for (const auto& a : last.agents) {
+      if (a.done) continue;
+      observation(a, x.col(c).data());
+      column_of[a.id] = c++;
+    }
+    actions.clear();
+    Mat<float> out_policy;
+    if (n > 0) out_policy = policy.forward(x, ws_);
+    std::vector<float> logps(n);
+    Mat<float> sampled(2, n);
+    for (const auto& a : last.agents) {
+      if (a.done) continue;
+      const int col = column_of[a.id];
+      double logp = 0.0;
+      for (int k = 0; k < 2; ++k) {
+        const double mean = out_policy(k, col), log_std = out_policy(2 + k, col);
+        const double eps = rng_.normal();
+        const double act = mean + std::exp(log_std) * eps;
+        sampled(k, col) = static_cast<float>(act);
+        logp += -0.5 * eps * eps - log_std - kHalfLog2Pi;
+      }
+      logps[col] = static_cast<float>(logp);
+      actions.push_back({a.id, {sampled(0, col), sampled(1, col)}});
+    }
+    const sim::StepResult& r = scene_->step(actions);
+    ++out.env_steps;
+    // Rewards of the agents that acted: individual, neighbourhood (others within the radius),
+    // global (mean over all that acted).
+    acted.clear();
+    for (const auto& a : r.agents)
+      if (!a.spawned) acted.push_back(&a);
+    double global = 0.0;
+    for (const auto* a : acted) global += a->reward;
+    if (!acted.empty()) global /= static_cast<double>(acted.size());
+    const double r2 = config_.neighbourhood_radius * config_.neighbourhood_radius;
+    for (const auto* a : acted) {
+      double sum = 0.0;
+      int count = 0;
+      for (const auto* b : acted) {
+        if (b == a) continue;
+        const double dx = b->info.x - a->info.x, dy = b->info.y - a->info.y;
+        if (dx * dx + dy * dy <= r2) {
+          sum += b->reward;
+          ++count;
+        }
+      }
+      Pending& p = pending_.at(a->id);
+      Record rec;
+      const int col = column_of.at(a->id);
+      rec.obs.assign(x.col(col).data(), x.col(col).data() + obs_dim_);
+      rec.action[0] = sampled(0, col);
+      rec.action[1] = sampled(1, col);
+      rec.logp = logps[col];
+      rec.reward[kIndividual] = a->reward;
+      rec.reward[kNeighbourhood] = count > 0 ? static_cast<float>(sum / count) : 0.0f;
+      rec.reward[kGlobal] = static_cast<float>(global);
+      p.records.push_back(std::move(rec));
+      p.reward_sum += a->reward;
+      if (a->done) {
+        EpisodeMetrics& m = out.metrics;
+        ++m.agents_ended;
+        ++m.by_termination[static_cast<int>(a->info.termination)];
+        m.reward_sum += p.reward_sum;
+        flush(a->id, true, out, nullptr);
+      }
+    }
+    adopt_new_agents(r, lcf);
+    if (r.episode_done) {
+      ++out.metrics.episodes;
+      start_episode(lcf);
+    }
+  }
+  // Cut segments bootstrap from the agents' latest observations.
+  std::vector<float> obs(obs_dim_);
+  for (const auto& a : scene_->last().agents) {
+    if (a.done || !pending_.count(a.id)) continue;
+    observation(a, obs.data());
+    flush(a.id, false, out, obs.data());
+  }
+  const int n = static_cast<int>(logp_.size());
+  out.obs_dim = obs_dim_;
+  out.obs = Eigen::Map<Mat<float>>(obs_.data(), obs_dim_, n);
+  out.actions = Eigen::Map<Mat<float>>(actions_.data(), 2, n);
+  out.logp = Eigen::Map<Vec<float>>(logp_.data(), n);
+  for (int s = 0; s < 3; ++s) out.rewards[s] = Eigen::Map<Vec<float>>(rewards_[s].data(), n);
+  out.lcf = Eigen::Map<Vec<float>>(lcf_.data(), n);
+  out.bootstrap_obs =
+      Eigen::Map<Mat<float>>(boot_.data(), obs_dim_, static_cast<int>(boot_.size() / obs_dim_));
+}
+
+}  // namespace copo::learner

@@ -1,0 +1,92 @@
+#pragma once
+// Sampling: steps a scene with the shared policy, one action per alive agent, and assembles the
+// train batch as one contiguous segment per agent trajectory (agents come and go; a segment ends
+// when its agent ends, or is cut by the batch boundary and then bootstraps from the agent's
+// latest observation). Also computes the neighbourhood and global rewards of each step. The
+// actor process will reuse this code.
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "common/nn/mlp.h"
+#include "common/random.h"
+#include "learner/gaussian_policy.h"
+#include "learner/lcf.h"
+#include "learner/train_config.h"
+#include "sim/scene.h"
+
+namespace copo::learner {
+
+enum Stream { kIndividual = 0, kNeighbourhood = 1, kGlobal = 2 };
+
+struct Segment {
+  int start = 0;  // first column in the batch
+  int length = 0;
+  bool terminated = false;  // the agent ended: bootstrap 0
+  int bootstrap = -1;       // column of Batch::bootstrap_obs when cut
+};
+
+struct EpisodeMetrics {
+  long agents_ended = 0;
+  long by_termination[5] = {0, 0, 0, 0, 0};
+  double reward_sum = 0.0;  // summed over ended agents' whole lives
+  long episodes = 0;
+  double rate(sim::Termination t) const {
+    return agents_ended > 0 ? double(by_termination[static_cast<int>(t)]) / agents_ended : 0.0;
+  }
+};
+
+struct Batch {
+  int obs_dim = 0;
+  Mat<float> obs;      // obs_dim x N
+  Mat<float> actions;  // 2 x N (unclipped samples)
+  Vec<float> logp;     // behaviour log-probabilities
+  Vec<float> rewards[3];
+  Vec<float> lcf;  // the agent's u for every transition (0 without LCF)
+  std::vector<Segment> segments;
+  Mat<float> bootstrap_obs;  // obs_dim x (cut segments)
+  long env_steps = 0;
+  EpisodeMetrics metrics;
+  int size() const { return static_cast<int>(obs.cols()); }
+};
+
+class RolloutCollector {
+ public:
+  explicit RolloutCollector(const TrainConfig& config);
+  int obs_dim() const { return obs_dim_; }
+  int scene_obs_dim() const { return scene_->obs_dim(); }
+  // Samples config.env_steps_per_batch env steps (episodes continue across batches).
+  void collect(const nn::Mlp<float>& policy, const LcfDistribution& lcf, Batch& out);
+  // Replaces the scene's agent count (curriculum); takes effect at the next episode.
+  void set_num_agents(int n);
+
+ private:
+  struct Record {
+    std::vector<float> obs;
+    float action[2];
+    float logp;
+    float reward[3];
+  };
+  struct Pending {
+    double u = 0.0;
+    double reward_sum = 0.0;
+    std::vector<Record> records;
+  };
+  void start_episode(const LcfDistribution& lcf);
+  void adopt_new_agents(const sim::StepResult& r, const LcfDistribution& lcf);
+  void observation(const sim::AgentStep& a, float* out) const;
+  void flush(sim::AgentId id, bool terminated, Batch& out, const float* bootstrap_obs);
+
+  TrainConfig config_;
+  std::unique_ptr<sim::Scene> scene_;
+  Rng rng_;
+  uint64_t episode_seed_;
+  int obs_dim_;
+  bool episode_running_ = false;
+  std::unordered_map<sim::AgentId, Pending> pending_;
+  nn::Mlp<float>::Workspace ws_;
+  // Column buffers grown while collecting, copied into the Batch at the end.
+  std::vector<float> obs_, actions_, logp_, rewards_[3], lcf_, boot_;
+};
+
+}  // namespace copo::learner

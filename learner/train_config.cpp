@@ -1,0 +1,57 @@
+#include "learner/train_config.h"
+
+#include <cmath>
+
+#include "common/config_error.h"
+
+namespace copo::learner {
+
+const char* algorithm_name(Algorithm a) {
+  switch (a) {
+    case Algorithm::kIpo:
+      return "ipo";
+    case Algorithm::kCopo:
+      return "copo";
+    case Algorithm::kCopoFixedLcf:
+      return "copo_fixed_lcf";
+  }
+  return "unknown";
+}
+
+Algorithm parse_algorithm(const std::string& name) {
+  if (name == "ipo") return Algorithm::kIpo;
+  if (name == "copo") return Algorithm::kCopo;
+  if (name == "copo_fixed_lcf") return Algorithm::kCopoFixedLcf;
+  throw ConfigError("algorithm",
+                    "unknown algorithm '" + name + "' (known: ipo, copo, copo_fixed_lcf)");
+}
+
+void validate(const TrainConfig& c) {
+  auto require = [](bool ok, const std::string& field, const std::string& msg) {
+    if (!ok) throw ConfigError(field, msg);
+  };
+  require(c.max_env_steps > 0, "max_env_steps", "must be positive");
+  require(c.env_steps_per_batch > 0, "env_steps_per_batch", "must be positive");
+  require(c.sgd_epochs > 0, "sgd_epochs", "must be positive");
+  require(c.minibatch > 0, "minibatch", "must be positive");
+  require(std::isfinite(c.lr) && c.lr > 0, "lr", "must be a positive number");
+  require(std::isfinite(c.clip) && c.clip > 0 && c.clip < 1, "clip", "must be in (0, 1)");
+  require(std::isfinite(c.vf_clip) && c.vf_clip > 0, "vf_clip", "must be positive");
+  require(std::isfinite(c.kl_coef) && c.kl_coef >= 0, "kl_coef", "must be zero or positive");
+  require(std::isfinite(c.kl_target) && c.kl_target > 0, "kl_target", "must be positive");
+  for (auto [name, g] : {std::pair{"gamma_individual", c.gamma_individual},
+                         {"gamma_neighbourhood", c.gamma_neighbourhood},
+                         {"gamma_global", c.gamma_global},
+                         {"lambda", c.lambda}})
+    require(std::isfinite(g) && g >= 0 && g <= 1, name, "must be in [0, 1]");
+  require(std::isfinite(c.neighbourhood_radius) && c.neighbourhood_radius > 0,
+          "neighbourhood_radius", "must be positive");
+  require(c.hidden > 0 && c.hidden <= 4096, "hidden", "must be in [1, 4096]");
+  require(std::isfinite(c.lcf_lr) && c.lcf_lr > 0, "lcf_lr", "must be positive");
+  require(c.lcf_epochs >= 0, "lcf_epochs", "must be zero or positive");
+  require(std::isfinite(c.lcf_init_degrees) && std::abs(c.lcf_init_degrees) < 90,
+          "lcf_init_degrees", "must be in (-90, 90)");
+  require(std::isfinite(c.lcf_init_std) && c.lcf_init_std > 0, "lcf_init_std", "must be positive");
+}
+
+}  // namespace copo::learner

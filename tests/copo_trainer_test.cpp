@@ -1,0 +1,156 @@
+#include "learner/copo_trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "learner/gae.h"
+
+namespace copo::learner {
+namespace {
+
+Vec<float> vec(std::initializer_list<float> v) {
+  Vec<float> out(static_cast<int>(v.size()));
+  int i = 0;
+  for (float x : v) out(i++) = x;
+  return out;
+}
+
+TEST(Standardize, ZeroMeanUnitStdAndRawMoments) {
+  const Vec<float> x = vec({1, 2, 3, 4, 10});
+  double m, sd;
+  const Vec<float> z = standardize(x, &m, &sd);
+  EXPECT_NEAR(m, 4.0, 1e-6);
+  EXPECT_NEAR(sd, std::sqrt((9 + 4 + 1 + 0 + 36) / 5.0), 1e-6);
+  EXPECT_NEAR(z.mean(), 0.0, 1e-6);
+  EXPECT_NEAR(std::sqrt(z.array().square().mean()), 1.0, 1e-5);
+  // A constant batch divides by the 1e-4 floor, not by zero.
+  const Vec<float> c = standardize(vec({2, 2, 2}));
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c(i), 0.0f);
+}
+
+TEST(AdaptiveKl, RaisesAndLowersAroundTheTarget) {
+  EXPECT_DOUBLE_EQ(adapt_kl_coef(1.0, 0.03, 0.01), 1.5);
+  EXPECT_DOUBLE_EQ(adapt_kl_coef(1.0, 0.004, 0.01), 0.5);
+  EXPECT_DOUBLE_EQ(adapt_kl_coef(1.0, 0.01, 0.01), 1.0);
+}
+
+// GAE per segment: terminated segments bootstrap 0, cut ones the value of their bootstrap obs.
+TEST(StreamTargets, SegmentsBootstrapCorrectly) {
+  Batch b;
+  b.obs.resize(1, 5);
+  b.rewards[kIndividual] = vec({1, 0, 2, 0.5f, -1});
+  b.segments = {{0, 2, true, -1}, {2, 3, false, 0}};
+  const Vec<float> values = vec({0.5f, 1, -1, 0, 2});
+  const Vec<float> boot = vec({3.0f});
+  const StreamTargets t = compute_stream_targets(b, kIndividual, values, boot, 0.9, 0.8);
+  std::vector<float> a1(2), t1(2), a2(3), t2(3);
+  const std::vector<float> r1 = {1, 0}, v1 = {0.5f, 1}, r2 = {2, 0.5f, -1}, v2 = {-1, 0, 2};
+  compute_gae<float>(r1, v1, 0.0f, 0.9, 0.8, a1, t1);
+  compute_gae<float>(r2, v2, 3.0f, 0.9, 0.8, a2, t2);
+  EXPECT_FLOAT_EQ(t.advantages(0), a1[0]);
+  EXPECT_FLOAT_EQ(t.advantages(1), a1[1]);
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(t.advantages(2 + i), a2[i]);
+  EXPECT_FLOAT_EQ(t.targets(4), a2[2] + 2.0f);
+}
+
+// The reparameterised LCF objective's gradient against central finite differences in (p, q).
+TEST(LcfObjective, GradientMatchesFiniteDifferences) {
+  Rng rng(3);
+  const int n = 40;
+  Vec<float> ai(n), an(n);
+  for (int i = 0; i < n; ++i) {
+    ai(i) = static_cast<float>(rng.normal());
+    an(i) = static_cast<float>(rng.normal() + 0.5);
+  }
+  std::vector<int> index(n);
+  std::vector<double> eps(n);
+  for (int i = 0; i < n; ++i) {
+    index[i] = i;
+    eps[i] = rng.normal();
+  }
+  for (double p : {0.0, 0.4, -0.7}) {
+    for (double q : {std::log(0.1), std::log(0.4)}) {
+      LcfDistribution lcf{p, q};
+      double dp, dq, obj;
+      lcf_objective_gradient(lcf, ai, an, eps, index, 0.2, 1.3, &dp, &dq, &obj);
+      auto objective = [&](double pp, double qq) {
+        double a, b, o;
+        lcf_objective_gradient(LcfDistribution{pp, qq}, ai, an, eps, index, 0.2, 1.3, &a, &b, &o);
+        return o;
+      };
+      const double h = 1e-6;
+      const double fd_p = (objective(p + h, q) - objective(p - h, q)) / (2 * h);
+      const double fd_q = (objective(p, q + h) - objective(p, q - h)) / (2 * h);
+      EXPECT_NEAR(dp, fd_p, 1e-6 + 1e-4 * std::abs(fd_p));
+      EXPECT_NEAR(dq, fd_q, 1e-6 + 1e-4 * std::abs(fd_q));
+    }
+  }
+}
+
+// With A^N = A^I = A > 0, A_hat = (cos x + sin x) A: the objective is largest at x = 45 degrees,
+// so the gradient pushes mu up from 0 and down from 60 degrees.
+TEST(LcfObjective, EqualAdvantagesPushTowardsFortyFiveDegrees) {
+  const int n = 10;
+  Vec<float> a(n);
+  a.setConstant(1.0f);
+  std::vector<int> index(n);
+  std::vector<double> eps(n, 0.0);
+  for (int i = 0; i < n; ++i) index[i] = i;
+  double dp, dq;
+  lcf_objective_gradient(LcfDistribution{0.0, std::log(0.1)}, a, a, eps, index, 0.0, 1.0, &dp, &dq);
+  EXPECT_GT(dp, 0.0);
+  EXPECT_NEAR(dp, 0.5 * kPi,
+              1e-6);  // d/dx (cos x + sin x) at 0 is 1, times pi/2, times 1 - tanh^2 0
+  lcf_objective_gradient(LcfDistribution{std::atanh(60.0 / 90.0), std::log(0.1)}, a, a, eps, index,
+                         0.0, 1.0, &dp, &dq);
+  EXPECT_LT(dp, 0.0);
+}
+
+// A short CoPO run on a small Intersection: batches are well formed, every transition is in
+// exactly one segment, the LCF feature is the last observation value, and the update runs.
+TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
+  TrainConfig c;
+  c.scene.scene = "intersection";
+  c.scene.num_agents = 6;
+  c.scene = sim::resolve_scene_config(c.scene);
+  c.algorithm = Algorithm::kCopo;
+  c.env_steps_per_batch = 120;
+  c.hidden = 32;
+  c.minibatch = 64;
+  c.sgd_epochs = 2;
+  c.lcf_init_degrees = 20.0;
+  CopoTrainer trainer(c);
+  for (int it = 0; it < 3; ++it) {
+    const IterationStats s = trainer.train_iteration();
+    Batch b;
+    trainer.collector().collect(trainer.policy(), trainer.lcf(), b);
+    EXPECT_EQ(b.env_steps, 120);
+    EXPECT_EQ(b.obs.rows(), 92);
+    std::vector<int> covered(b.size(), 0);
+    int cut = 0;
+    for (const Segment& seg : b.segments) {
+      ASSERT_GT(seg.length, 0);
+      for (int i = seg.start; i < seg.start + seg.length; ++i) ++covered[i];
+      if (!seg.terminated) {
+        ASSERT_GE(seg.bootstrap, 0);
+        ASSERT_LT(seg.bootstrap, b.bootstrap_obs.cols());
+        ++cut;
+      }
+    }
+    for (int k : covered) ASSERT_EQ(k, 1);
+    EXPECT_EQ(cut, b.bootstrap_obs.cols());
+    for (int i = 0; i < b.size(); ++i) {
+      ASSERT_FLOAT_EQ(b.obs(91, i), LcfDistribution::feature(b.lcf(i)));
+      ASSERT_TRUE(std::isfinite(b.logp(i)));
+    }
+    EXPECT_TRUE(std::isfinite(s.policy_loss));
+    EXPECT_TRUE(std::isfinite(s.lcf_mean_deg));
+    EXPECT_GT(s.batch_agent_steps, 0);
+  }
+  EXPECT_EQ(trainer.env_steps(), 360);
+}
+
+}  // namespace
+}  // namespace copo::learner
