@@ -10,6 +10,7 @@ PACKAGES=(
   libspdlog-dev                   # logging
   libcli11-dev                    # command-line flags
   libcairo2-dev                   # top-down pictures (PNG)
+  libprotobuf-dev protobuf-compiler  # experiment configs and checkpoints
   libgtest-dev libbenchmark-dev   # tests and benchmarks
   ffmpeg                          # copo_render --video: encodes the frames into an MP4
 )

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "learner/gae.h"
+#include "learner/lcf_update.h"
 #include "learner/ppo_losses.h"
 
 namespace copo::learner {
@@ -234,33 +235,8 @@ double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
                                const Vec<float>& adv_i, const Vec<float>& adv_n,
                                const Vec<float>& adv_g_std, double m, double s_d) {
   const int n = b.size();
-  nn::Mlp<float>::Workspace ws;
-  // g2: gradient of mean log pi_old(a | o) at the old parameters.
-  nn::Mlp<float> old = old_policy;
-  old.zero_grad();
-  const Mat<float> out_old = old.forward(b.obs, ws);
-  Mat<float> d_logp(4, n);
-  for (int j = 0; j < n; ++j) {
-    for (int k = 0; k < 2; ++k) {
-      const float inv_var = std::exp(-2.0f * out_old(2 + k, j));
-      const float diff = b.actions(k, j) - out_old(k, j);
-      d_logp(k, j) = diff * inv_var / n;
-      d_logp(2 + k, j) = (diff * diff * inv_var - 1.0f) / n;
-    }
-  }
-  old.backward(d_logp, ws);
-  // g1: gradient of the clipped surrogate with the standardised global advantage at the new
-  // parameters (the loss is its negative, with no KL term).
-  nn::Mlp<float> fresh = policy_;
-  fresh.zero_grad();
-  Mat<float> d_out;
-  const Mat<float> out_old_copy = out_old;
-  ppo_policy_loss<float>(fresh.forward(b.obs, ws), out_old_copy, b.actions, b.logp, adv_g_std,
-                         config_.clip, 0.0, d_out);
-  fresh.backward(d_out, ws);
-  double s = 0.0;
-  for (size_t i = 0; i < fresh.num_params(); ++i)
-    s += -static_cast<double>(fresh.grads()[i]) * static_cast<double>(old.grads()[i]);
+  const double s =
+      lcf_meta_scale<float>(old_policy, policy_, b.obs, b.actions, b.logp, adv_g_std, config_.clip);
   // Ascend s * d mean(A_hat) / d(p, q) with Adam: minimise -s * mean(A_hat).
   std::vector<int> idx(n);
   std::iota(idx.begin(), idx.end(), 0);

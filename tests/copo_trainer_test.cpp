@@ -154,3 +154,80 @@ TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
 
 }  // namespace
 }  // namespace copo::learner
+
+#include "learner/lcf_update.h"
+
+namespace copo::learner {
+namespace {
+
+// The first-order LCF meta-gradient on a tiny problem where it is exact: every sample has the
+// same observation and action, so grad log pi is one vector g for all of them. Then the
+// finite-difference derivative of J_G(theta_old + alpha grad_theta mean[log pi A_hat(p, q)])
+// must equal alpha * s * d mean(A_hat) / d(p, q), in sign and in size.
+TEST(LcfMetaGradient, MatchesFiniteDifferenceOfTheFirstOrderObjective) {
+  Rng rng(21);
+  const int obs_dim = 3, n = 16;
+  nn::Mlp<double> old_policy({obs_dim, 8, 4});
+  old_policy.init_normc(rng, 1.0, 0.3);
+  Mat<double> obs(obs_dim, n), actions(2, n);
+  const Vec<double> o = Vec<double>::Random(obs_dim);
+  const Vec<double> a = Vec<double>::Random(2);
+  for (int j = 0; j < n; ++j) {
+    obs.col(j) = o;
+    actions.col(j) = a;
+  }
+  typename nn::Mlp<double>::Workspace ws;
+  const Vec<double> logp_b = gaussian_log_prob<double>(old_policy.forward(obs, ws), actions);
+  Vec<float> adv_i(n), adv_n(n);
+  Vec<double> adv_g(n);
+  for (int j = 0; j < n; ++j) {
+    adv_i(j) = static_cast<float>(rng.normal());
+    adv_n(j) = static_cast<float>(rng.normal() + 1.0);
+    adv_g(j) = rng.normal();
+  }
+  std::vector<int> index(n);
+  std::vector<double> eps(n);
+  for (int j = 0; j < n; ++j) {
+    index[j] = j;
+    eps[j] = rng.normal();
+  }
+  const double m = 0.3, s_d = 1.7, alpha = 1e-3;
+  const std::vector<double> g = mean_log_prob_gradient<double>(old_policy, obs, actions);
+  auto policy_after = [&](const LcfDistribution& lcf) {
+    double unused_p, unused_q, mean_hat;
+    lcf_objective_gradient(lcf, adv_i, adv_n, eps, index, m, s_d, &unused_p, &unused_q, &mean_hat);
+    // grad_theta mean[log pi A_hat] = g * mean(A_hat) when every sample's grad log pi is g.
+    nn::Mlp<double> p = old_policy;
+    for (size_t i = 0; i < p.num_params(); ++i) p.params()[i] += alpha * g[i] * mean_hat;
+    return p;
+  };
+  auto global_objective = [&](const nn::Mlp<double>& p) {
+    Mat<double> unused;
+    typename nn::Mlp<double>::Workspace w;
+    return -ppo_policy_loss<double>(p.forward(obs, w), p.forward(obs, w), actions, logp_b, adv_g,
+                                    0.3, 0.0, unused)
+                .loss;
+  };
+  for (double p0 : {0.0, 0.5}) {
+    const LcfDistribution lcf{p0, std::log(0.2)};
+    const nn::Mlp<double> new_policy = policy_after(lcf);
+    const double s =
+        lcf_meta_scale<double>(old_policy, new_policy, obs, actions, logp_b, adv_g, 0.3);
+    double d_p, d_q;
+    lcf_objective_gradient(lcf, adv_i, adv_n, eps, index, m, s_d, &d_p, &d_q);
+    const double h = 1e-4;
+    const double fd_p = (global_objective(policy_after({p0 + h, lcf.q})) -
+                         global_objective(policy_after({p0 - h, lcf.q}))) /
+                        (2 * h);
+    const double fd_q = (global_objective(policy_after({p0, lcf.q + h})) -
+                         global_objective(policy_after({p0, lcf.q - h}))) /
+                        (2 * h);
+    EXPECT_NE(s, 0.0);
+    EXPECT_NEAR(alpha * s * d_p, fd_p, 1e-3 * std::abs(fd_p) + 1e-12) << "p0 = " << p0;
+    EXPECT_NEAR(alpha * s * d_q, fd_q, 1e-3 * std::abs(fd_q) + 1e-12) << "p0 = " << p0;
+    EXPECT_EQ(alpha * s * d_p > 0, fd_p > 0);
+  }
+}
+
+}  // namespace
+}  // namespace copo::learner
