@@ -68,6 +68,19 @@ class Rng {
   }
   double normal(double mean, double stddev) { return mean + stddev * normal(); }
 
+  // The full state, for checkpoints.
+  struct State {
+    uint64_t words[4];
+    bool spare_valid;
+    double spare;
+  };
+  State state() const { return {{s_[0], s_[1], s_[2], s_[3]}, has_spare_normal_, spare_normal_}; }
+  void set_state(const State& st) {
+    for (int i = 0; i < 4; ++i) s_[i] = st.words[i];
+    has_spare_normal_ = st.spare_valid;
+    spare_normal_ = st.spare;
+  }
+
   // An independent stream derived from this one's seed material and `stream`.
   Rng fork(uint64_t stream) {
     Rng r(next_u64() ^ (0x9E3779B97F4A7C15ULL * (stream + 1)));

@@ -1,7 +1,7 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
-add_library(copo_learner STATIC train_config.cpp rollout.cpp copo_trainer.cpp)
+add_library(copo_learner STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp copo_trainer.cpp)
 target_include_directories(copo_learner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(copo_learner PUBLIC copo_common copo_sim Eigen3::Eigen)
+target_link_libraries(copo_learner PUBLIC copo_common copo_sim copo_proto Eigen3::Eigen)
 
 add_executable(copo_train copo_train_main.cpp)
 target_link_libraries(copo_train PRIVATE copo_learner CLI11::CLI11)

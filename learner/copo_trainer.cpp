@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "learner/checkpoint.h"
+#include "learner/experiment_config.h"
 #include "learner/gae.h"
 #include "learner/lcf_update.h"
 #include "learner/ppo_losses.h"
@@ -258,6 +260,124 @@ double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
     }
   }
   return s;
+}
+
+}  // namespace copo::learner
+
+namespace copo::learner {
+namespace {
+
+const char* kNetworkNames[4] = {"policy", "value_individual", "value_neighbourhood",
+                                "value_global"};
+
+void save_adam(const std::vector<double>& m, const std::vector<double>& v, long steps,
+               proto::AdamState* out) {
+  out->set_steps(steps);
+  out->mutable_first_moment()->Add(m.begin(), m.end());
+  out->mutable_second_moment()->Add(v.begin(), v.end());
+}
+
+void save_rng(const Rng::State& st, proto::RngState* out) {
+  for (uint64_t w : st.words) out->add_words(w);
+  out->set_spare_valid(st.spare_valid);
+  out->set_spare_normal(st.spare);
+}
+
+Rng::State load_rng(const proto::RngState& in) {
+  if (in.words_size() != 4)
+    throw CheckpointError("checkpoint: a random state has " + std::to_string(in.words_size()) +
+                          " words, expected 4");
+  Rng::State st;
+  for (int i = 0; i < 4; ++i) st.words[i] = in.words(i);
+  st.spare_valid = in.spare_valid();
+  st.spare = in.spare_normal();
+  return st;
+}
+
+}  // namespace
+
+proto::Checkpoint CopoTrainer::checkpoint() const {
+  proto::Checkpoint c;
+  c.set_format_version(kCheckpointFormat);
+  *c.mutable_config() = to_proto(config_);
+  for (int k = 0; k < 4; ++k) {
+    const nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
+    proto::Network* n = c.add_networks();
+    n->set_name(kNetworkNames[k]);
+    n->mutable_sizes()->Add(net.sizes().begin(), net.sizes().end());
+    n->mutable_params()->Add(net.params().begin(), net.params().end());
+    save_adam(adams_[k].first_moment(), adams_[k].second_moment(), adams_[k].steps(),
+              n->mutable_adam());
+  }
+  c.set_lcf_p(lcf_.p);
+  c.set_lcf_q(lcf_.q);
+  save_adam(lcf_adam_.first_moment(), lcf_adam_.second_moment(), lcf_adam_.steps(),
+            c.mutable_lcf_adam());
+  c.set_kl_coef(kl_coef_);
+  c.set_iteration(iteration_);
+  c.set_env_steps(env_steps_);
+  c.set_agent_steps(agent_steps_);
+  c.set_policy_version(iteration_);
+  save_rng(rng_.state(), c.mutable_trainer_rng());
+  save_rng(collector_->rng().state(), c.mutable_sampler_rng());
+  c.set_next_episode_seed(collector_->next_episode_seed());
+  return c;
+}
+
+void CopoTrainer::restore(const proto::Checkpoint& c) {
+  const TrainConfig saved = from_proto(c.config());
+  if (saved.scene.scene != config_.scene.scene)
+    throw CheckpointError("checkpoint is for scene '" + saved.scene.scene +
+                          "', this run trains on '" + config_.scene.scene + "'");
+  if (saved.algorithm != config_.algorithm)
+    throw CheckpointError(std::string("checkpoint is for algorithm '") +
+                          algorithm_name(saved.algorithm) + "', this run uses '" +
+                          algorithm_name(config_.algorithm) + "'");
+  if (c.networks_size() != 4)
+    throw CheckpointError("checkpoint has " + std::to_string(c.networks_size()) +
+                          " networks, expected 4");
+  // Check everything before changing anything.
+  for (int k = 0; k < 4; ++k) {
+    const nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
+    const proto::Network& n = c.networks(k);
+    if (n.name() != kNetworkNames[k])
+      throw CheckpointError("checkpoint network " + std::to_string(k) + " is '" + n.name() +
+                            "', expected '" + kNetworkNames[k] + "'");
+    if (std::vector<int>(n.sizes().begin(), n.sizes().end()) != net.sizes())
+      throw CheckpointError(
+          "checkpoint network '" + n.name() +
+          "' has other layer sizes than this run's (observation size or hidden units differ)");
+    if (static_cast<size_t>(n.params_size()) != net.num_params() ||
+        static_cast<size_t>(n.adam().first_moment_size()) != net.num_params() ||
+        static_cast<size_t>(n.adam().second_moment_size()) != net.num_params())
+      throw CheckpointError("checkpoint network '" + n.name() +
+                            "' has a wrong number of parameters");
+    for (float p : n.params())
+      if (!std::isfinite(p))
+        throw CheckpointError("checkpoint network '" + n.name() + "' has non-finite parameters");
+  }
+  if (c.lcf_adam().first_moment_size() != 2 || c.lcf_adam().second_moment_size() != 2)
+    throw CheckpointError("checkpoint LCF optimiser state has the wrong size");
+  const Rng::State trainer_rng = load_rng(c.trainer_rng()), sampler_rng = load_rng(c.sampler_rng());
+  for (int k = 0; k < 4; ++k) {
+    nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
+    const proto::Network& n = c.networks(k);
+    std::copy(n.params().begin(), n.params().end(), net.params().begin());
+    adams_[k].restore(n.adam().steps(),
+                      {n.adam().first_moment().begin(), n.adam().first_moment().end()},
+                      {n.adam().second_moment().begin(), n.adam().second_moment().end()});
+  }
+  lcf_.p = c.lcf_p();
+  lcf_.q = c.lcf_q();
+  lcf_adam_.restore(c.lcf_adam().steps(),
+                    {c.lcf_adam().first_moment().begin(), c.lcf_adam().first_moment().end()},
+                    {c.lcf_adam().second_moment().begin(), c.lcf_adam().second_moment().end()});
+  kl_coef_ = c.kl_coef();
+  iteration_ = c.iteration();
+  env_steps_ = c.env_steps();
+  agent_steps_ = c.agent_steps();
+  rng_.set_state(trainer_rng);
+  collector_->restore(sampler_rng, c.next_episode_seed());
 }
 
 }  // namespace copo::learner

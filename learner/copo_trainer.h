@@ -8,6 +8,7 @@
 
 #include "common/nn/adam.h"
 #include "common/nn/mlp.h"
+#include "common/proto/checkpoint.pb.h"
 #include "learner/lcf.h"
 #include "learner/rollout.h"
 #include "learner/train_config.h"
@@ -68,6 +69,13 @@ class CopoTrainer {
   long env_steps() const { return env_steps_; }
   long iteration() const { return iteration_; }
   RolloutCollector& collector() { return *collector_; }
+
+  // Everything needed to resume. The running episode is not saved: a resumed run starts the
+  // next episode (with the next seed).
+  proto::Checkpoint checkpoint() const;
+  // Throws CheckpointError when the checkpoint does not fit this trainer (scene, algorithm,
+  // network shapes) — nothing is changed then.
+  void restore(const proto::Checkpoint& ckpt);
 
  private:
   void predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]);

@@ -19,6 +19,13 @@ void RolloutCollector::set_num_agents(int n) {
   episode_running_ = false;
 }
 
+void RolloutCollector::restore(const Rng::State& rng, uint64_t next_episode_seed) {
+  rng_.set_state(rng);
+  episode_seed_ = next_episode_seed;
+  pending_.clear();
+  episode_running_ = false;
+}
+
 void RolloutCollector::observation(const sim::AgentStep& a, float* out) const {
   const int d = scene_->obs_dim();
   std::copy(a.obs, a.obs + d, out);

@@ -20,7 +20,10 @@ add_executable(copo_learner_tests
   ppo_losses_test.cpp
   gae_test.cpp
   copo_trainer_test.cpp
+  experiment_config_test.cpp
+  checkpoint_test.cpp
 )
+target_compile_definitions(copo_learner_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(copo_learner_tests PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(copo_learner_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,0 +1,168 @@
+#include "learner/experiment_config.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "common/config_error.h"
+
+namespace copo::learner {
+namespace {
+
+class CollectErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (!seen) {
+      seen = true;
+      first_line = line + 1;  // 0 when the parser gives no line (e.g. missing required fields)
+      first_column = column + 1;
+      first_message = message;
+    }
+  }
+  bool seen = false;
+  int first_line = 0, first_column = 0;
+  std::string first_message;
+};
+
+// Line (1-based) of a field in the parsed text, or 0 when it was not written there.
+int line_of(const google::protobuf::TextFormat::ParseInfoTree& tree,
+            const google::protobuf::Message& msg, const std::string& dotted) {
+  const auto* desc = msg.GetDescriptor();
+  const auto dot = dotted.find('.');
+  if (dot != std::string::npos) {
+    const auto* field = desc->FindFieldByName(dotted.substr(0, dot));
+    if (!field || field->type() != google::protobuf::FieldDescriptor::TYPE_MESSAGE) return 0;
+    const auto* sub = tree.GetTreeForNested(field, -1);
+    const auto* sub_msg = &msg.GetReflection()->GetMessage(msg, field);
+    return sub ? line_of(*sub, *sub_msg, dotted.substr(dot + 1)) : 0;
+  }
+  const auto* field = desc->FindFieldByName(dotted);
+  if (!field) return 0;
+  const auto loc = tree.GetLocation(field, -1);
+  return loc.line >= 0 ? loc.line + 1 : 0;
+}
+
+}  // namespace
+
+TrainConfig preset(const std::string& name) {
+  TrainConfig c;
+  if (name == "paper" || name.empty()) return c;
+  if (name == "authors-code") {
+    c.kl_coef = 0.2;
+    c.neighbourhood_radius = 40.0;
+    c.env_steps_per_batch = 1600;
+    return c;
+  }
+  throw ConfigError("preset", "unknown preset '" + name + "' (known: paper, authors-code)");
+}
+
+TrainConfig from_proto(const proto::Experiment& e) {
+  TrainConfig c = preset(e.has_preset() ? e.preset() : "paper");
+  c.scene.scene = e.scene().name();
+  if (e.scene().has_num_agents()) c.scene.num_agents = e.scene().num_agents();
+  if (e.scene().has_horizon()) c.scene.horizon = e.scene().horizon();
+  if (e.scene().has_max_agent_steps()) c.scene.max_agent_steps = e.scene().max_agent_steps();
+  if (e.scene().has_delay_done()) c.scene.delay_done = e.scene().delay_done();
+  if (e.scene().has_idm_fraction()) c.scene.idm_fraction = e.scene().idm_fraction();
+  if (e.scene().has_respawn()) c.scene.respawn = e.scene().respawn();
+  c.algorithm = parse_algorithm(e.algorithm());
+#define COPO_FIELD(name) \
+  if (e.has_##name()) c.name = e.name();
+  COPO_FIELD(seed)
+  COPO_FIELD(max_env_steps)
+  COPO_FIELD(env_steps_per_batch)
+  COPO_FIELD(sgd_epochs)
+  COPO_FIELD(minibatch)
+  COPO_FIELD(lr)
+  COPO_FIELD(clip)
+  COPO_FIELD(vf_clip)
+  COPO_FIELD(kl_coef)
+  COPO_FIELD(kl_target)
+  COPO_FIELD(gamma_individual)
+  COPO_FIELD(gamma_neighbourhood)
+  COPO_FIELD(gamma_global)
+  COPO_FIELD(lambda)
+  COPO_FIELD(neighbourhood_radius)
+  COPO_FIELD(hidden)
+  COPO_FIELD(lcf_lr)
+  COPO_FIELD(lcf_epochs)
+  COPO_FIELD(lcf_init_degrees)
+  COPO_FIELD(lcf_init_std)
+#undef COPO_FIELD
+  c.scene = sim::resolve_scene_config(c.scene);
+  validate(c);
+  return c;
+}
+
+proto::Experiment to_proto(const TrainConfig& c) {
+  proto::Experiment e;
+  auto* s = e.mutable_scene();
+  s->set_name(c.scene.scene);
+  s->set_num_agents(c.scene.num_agents);
+  s->set_horizon(c.scene.horizon);
+  s->set_max_agent_steps(c.scene.max_agent_steps);
+  s->set_delay_done(c.scene.delay_done);
+  s->set_idm_fraction(c.scene.idm_fraction);
+  s->set_respawn(c.scene.respawn);
+  e.set_algorithm(algorithm_name(c.algorithm));
+#define COPO_FIELD(name) e.set_##name(c.name);
+  COPO_FIELD(seed)
+  COPO_FIELD(max_env_steps)
+  COPO_FIELD(env_steps_per_batch)
+  COPO_FIELD(sgd_epochs)
+  COPO_FIELD(minibatch)
+  COPO_FIELD(lr)
+  COPO_FIELD(clip)
+  COPO_FIELD(vf_clip)
+  COPO_FIELD(kl_coef)
+  COPO_FIELD(kl_target)
+  COPO_FIELD(gamma_individual)
+  COPO_FIELD(gamma_neighbourhood)
+  COPO_FIELD(gamma_global)
+  COPO_FIELD(lambda)
+  COPO_FIELD(neighbourhood_radius)
+  COPO_FIELD(hidden)
+  COPO_FIELD(lcf_lr)
+  COPO_FIELD(lcf_epochs)
+  COPO_FIELD(lcf_init_degrees)
+  COPO_FIELD(lcf_init_std)
+#undef COPO_FIELD
+  return e;
+}
+
+TrainConfig parse_experiment_text(const std::string& text, const std::string& source) {
+  proto::Experiment e;
+  google::protobuf::TextFormat::Parser parser;
+  CollectErrors errors;
+  google::protobuf::TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &e)) {
+    if (errors.first_line > 0)
+      throw ConfigError(source + ":" + std::to_string(errors.first_line), errors.first_message);
+    throw ConfigError(source,
+                      errors.seen ? errors.first_message : "cannot parse the experiment config");
+  }
+  try {
+    return from_proto(e);
+  } catch (const ConfigError& err) {
+    // Put the file and line in front of the field's own message.
+    std::string field = err.field();
+    const int line = line_of(tree, e, field);
+    throw ConfigError(source + (line > 0 ? ":" + std::to_string(line) : "") + ": " + field,
+                      std::string(err.what()).substr(err.field().size() + 2));
+  }
+}
+
+TrainConfig load_experiment_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "cannot open the experiment config");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_experiment_text(ss.str(), path);
+}
+
+}  // namespace copo::learner
