@@ -103,7 +103,8 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
   Rng init(config.seed);
   policy_.init_normc(init, 1.0, 0.01);
   for (int s = 0; s < 3; ++s) {
-    values_.emplace_back(std::vector<int>{collector_->obs_dim(), config.hidden, config.hidden, 1});
+    values_.emplace_back(
+        std::vector<int>{collector_->critic_dim(), config.hidden, config.hidden, 1});
     values_.back().init_normc(init, 1.0, 0.01);
   }
   adams_.emplace_back(policy_.num_params(), nn::Adam<float>::Options{config.lr});
@@ -115,10 +116,14 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
 
 void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]) {
   nn::Mlp<float>::Workspace ws;
+  // MFPO / CCPPO critics see their own inputs; the others the observations.
+  const bool own = b.critic_obs.size() == 0;
+  const Mat<float>& in = own ? b.obs : b.critic_obs;
+  const Mat<float>& boot_in = own ? b.bootstrap_obs : b.bootstrap_critic_obs;
   for (int s = 0; s < 3; ++s) {
-    out[s] = values_[s].forward(b.obs, ws).row(0).transpose();
-    if (b.bootstrap_obs.cols() > 0)
-      boot[s] = values_[s].forward(b.bootstrap_obs, ws).row(0).transpose();
+    out[s] = values_[s].forward(in, ws).row(0).transpose();
+    if (boot_in.cols() > 0)
+      boot[s] = values_[s].forward(boot_in, ws).row(0).transpose();
     else
       boot[s].resize(0);
   }
@@ -126,6 +131,9 @@ void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> b
 
 IterationStats CopoTrainer::train_iteration() {
   const auto t0 = Clock::now();
+  if (config_.algorithm == Algorithm::kCl)
+    collector_->set_num_agents(
+        curriculum_agents(config_.scene.num_agents, env_steps_, config_.max_env_steps));
   collector_->collect(policy_, lcf_, batch_);
   const auto t1 = Clock::now();
   IterationStats st = update(batch_);
@@ -189,6 +197,8 @@ IterationStats CopoTrainer::update(const Batch& b) {
     for (size_t begin = 0; begin < idx.size(); begin += config_.minibatch) {
       const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
       const Mat<float> obs = gather_cols(b.obs, idx, begin, end);
+      const Mat<float> critic_in =
+          b.critic_obs.size() == 0 ? obs : gather_cols(b.critic_obs, idx, begin, end);
       const Mat<float> act = gather_cols(b.actions, idx, begin, end);
       const Mat<float> old = gather_cols(old_out, idx, begin, end);
       const Vec<float> logp_b = gather(b.logp, idx, begin, end), a = gather(adv, idx, begin, end);
@@ -199,7 +209,7 @@ IterationStats CopoTrainer::update(const Batch& b) {
       adams_[0].step(policy_.params(), policy_.grads());
       for (int s = 0; s < streams; ++s) {
         values_[s].zero_grad();
-        const Vec<float> pred = values_[s].forward(obs, ws).row(0).transpose();
+        const Vec<float> pred = values_[s].forward(critic_in, ws).row(0).transpose();
         const double vl =
             clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
                                       gather(t[s].targets, idx, begin, end), config_.vf_clip, d_v);

@@ -9,6 +9,61 @@ RolloutCollector::RolloutCollector(const TrainConfig& config)
     : config_(config), rng_(config.seed ^ 0xC0C0ULL), episode_seed_(config.seed * 1000003ULL) {
   scene_ = std::make_unique<sim::Scene>(config_.scene);
   obs_dim_ = scene_->obs_dim() + (config_.uses_lcf() ? 1 : 0);
+  switch (config_.critic_input()) {
+    case CriticInput::kOwn:
+      critic_dim_ = obs_dim_;
+      break;
+    case CriticInput::kMeanField:
+      critic_dim_ = 2 * obs_dim_ + 2;
+      break;
+    case CriticInput::kConcat:
+      critic_dim_ = obs_dim_ + config_.concat_neighbours * (obs_dim_ + 2);
+      break;
+  }
+}
+
+void RolloutCollector::critic_features(const std::vector<const sim::AgentStep*>& alive,
+                                       const Mat<float>& x, const Mat<float>* actions, int self,
+                                       float* out) const {
+  std::fill(out, out + critic_dim_, 0.0f);
+  std::copy(x.col(self).data(), x.col(self).data() + obs_dim_, out);
+  const sim::AgentStep& me = *alive[self];
+  if (config_.critic_input() == CriticInput::kMeanField) {
+    const double r2 = config_.mean_field_radius * config_.mean_field_radius;
+    int count = 0;
+    for (int j = 0; j < static_cast<int>(alive.size()); ++j) {
+      if (j == self) continue;
+      const double dx = alive[j]->info.x - me.info.x, dy = alive[j]->info.y - me.info.y;
+      if (dx * dx + dy * dy > r2) continue;
+      ++count;
+      for (int k = 0; k < obs_dim_; ++k) out[obs_dim_ + k] += x(k, j);
+      if (actions)
+        for (int k = 0; k < 2; ++k) out[2 * obs_dim_ + k] += (*actions)(k, j);
+    }
+    if (count > 0)
+      for (int k = obs_dim_; k < critic_dim_; ++k) out[k] /= count;
+    return;
+  }
+  // Concat: the nearest neighbours within the radius, nearest first, zero-padded.
+  std::vector<std::pair<double, int>> near;
+  const double r2 = config_.concat_radius * config_.concat_radius;
+  for (int j = 0; j < static_cast<int>(alive.size()); ++j) {
+    if (j == self) continue;
+    const double dx = alive[j]->info.x - me.info.x, dy = alive[j]->info.y - me.info.y;
+    const double d2 = dx * dx + dy * dy;
+    if (d2 <= r2) near.push_back({d2, j});
+  }
+  std::sort(near.begin(), near.end());
+  for (int n = 0; n < std::min<int>(config_.concat_neighbours, static_cast<int>(near.size()));
+       ++n) {
+    float* slot = out + obs_dim_ + n * (obs_dim_ + 2);
+    const int j = near[n].second;
+    std::copy(x.col(j).data(), x.col(j).data() + obs_dim_, slot);
+    if (actions) {
+      slot[obs_dim_] = (*actions)(0, j);
+      slot[obs_dim_ + 1] = (*actions)(1, j);
+    }
+  }
 }
 
 void RolloutCollector::set_num_agents(int n) {
@@ -48,7 +103,7 @@ void RolloutCollector::start_episode(const LcfDistribution& lcf) {
 }
 
 void RolloutCollector::flush(sim::AgentId id, bool terminated, Batch& out,
-                             const float* bootstrap_obs) {
+                             const float* bootstrap_obs, const float* bootstrap_critic) {
   auto it = pending_.find(id);
   if (it == pending_.end()) return;
   Pending& p = it->second;
@@ -64,10 +119,17 @@ void RolloutCollector::flush(sim::AgentId id, bool terminated, Batch& out,
       logp_.push_back(rec.logp);
       for (int s = 0; s < 3; ++s) rewards_[s].push_back(rec.reward[s]);
       lcf_.push_back(static_cast<float>(p.u));
+      critic_.insert(critic_.end(), rec.critic.begin(), rec.critic.end());
+      step_of_.push_back(rec.step);
+      agent_of_.push_back(id);
+      position_.push_back(rec.position[0]);
+      position_.push_back(rec.position[1]);
     }
     if (!terminated) {
       seg.bootstrap = static_cast<int>(boot_.size() / obs_dim_);
       boot_.insert(boot_.end(), bootstrap_obs, bootstrap_obs + obs_dim_);
+      if (bootstrap_critic)
+        boot_critic_.insert(boot_critic_.end(), bootstrap_critic, bootstrap_critic + critic_dim_);
     }
     out.segments.push_back(seg);
     p.records.clear();
@@ -86,6 +148,14 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   for (auto& r : rewards_) r.clear();
   lcf_.clear();
   boot_.clear();
+  critic_.clear();
+  boot_critic_.clear();
+  position_.clear();
+  step_of_.clear();
+  agent_of_.clear();
+  const bool own_critic = config_.critic_input() == CriticInput::kOwn;
+  std::vector<const sim::AgentStep*> alive;
+  std::vector<float> critic_buf(critic_dim_);
   if (!episode_running_) start_episode(lcf);
 
   Mat<float> x;
@@ -101,9 +171,11 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
     x.resize(obs_dim_, n);
     column_of.clear();
     int c = 0;
+    alive.clear();
     for (const auto& a : last.agents) {
       if (a.done) continue;
       observation(a, x.col(c).data());
+      alive.push_back(&a);
       column_of[a.id] = c++;
     }
     actions.clear();
@@ -151,6 +223,13 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
       Record rec;
       const int col = column_of.at(a->id);
       rec.obs.assign(x.col(col).data(), x.col(col).data() + obs_dim_);
+      rec.step = t;
+      rec.position[0] = static_cast<float>(alive[col]->info.x);
+      rec.position[1] = static_cast<float>(alive[col]->info.y);
+      if (!own_critic) {
+        critic_features(alive, x, &sampled, col, critic_buf.data());
+        rec.critic = critic_buf;
+      }
       rec.action[0] = sampled(0, col);
       rec.action[1] = sampled(1, col);
       rec.logp = logps[col];
@@ -164,7 +243,7 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
         ++m.agents_ended;
         ++m.by_termination[static_cast<int>(a->info.termination)];
         m.reward_sum += p.reward_sum;
-        flush(a->id, true, out, nullptr);
+        flush(a->id, true, out, nullptr, nullptr);
       }
     }
     adopt_new_agents(r, lcf);
@@ -173,12 +252,16 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
       start_episode(lcf);
     }
   }
-  // Cut segments bootstrap from the agents' latest observations.
-  std::vector<float> obs(obs_dim_);
-  for (const auto& a : scene_->last().agents) {
-    if (a.done || !pending_.count(a.id)) continue;
-    observation(a, obs.data());
-    flush(a.id, false, out, obs.data());
+  // Cut segments bootstrap from the agents' latest observations (and, for the MFPO / CCPPO
+  // critics, their neighbours' at the same step, actions not taken yet counting as 0).
+  alive.clear();
+  for (const auto& a : scene_->last().agents)
+    if (!a.done && pending_.count(a.id)) alive.push_back(&a);
+  x.resize(obs_dim_, static_cast<int>(alive.size()));
+  for (int k = 0; k < static_cast<int>(alive.size()); ++k) observation(*alive[k], x.col(k).data());
+  for (int k = 0; k < static_cast<int>(alive.size()); ++k) {
+    if (!own_critic) critic_features(alive, x, nullptr, k, critic_buf.data());
+    flush(alive[k]->id, false, out, x.col(k).data(), own_critic ? nullptr : critic_buf.data());
   }
   const int n = static_cast<int>(logp_.size());
   out.obs_dim = obs_dim_;
@@ -189,6 +272,18 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   out.lcf = Eigen::Map<Vec<float>>(lcf_.data(), n);
   out.bootstrap_obs =
       Eigen::Map<Mat<float>>(boot_.data(), obs_dim_, static_cast<int>(boot_.size() / obs_dim_));
+  out.step_of = step_of_;
+  out.agent_of = agent_of_;
+  out.position = Eigen::Map<Mat<float>>(position_.data(), 2, n);
+  out.critic_dim = critic_dim_;
+  if (own_critic) {
+    out.critic_obs.resize(0, 0);
+    out.bootstrap_critic_obs.resize(0, 0);
+  } else {
+    out.critic_obs = Eigen::Map<Mat<float>>(critic_.data(), critic_dim_, n);
+    out.bootstrap_critic_obs = Eigen::Map<Mat<float>>(
+        boot_critic_.data(), critic_dim_, static_cast<int>(boot_critic_.size() / critic_dim_));
+  }
 }
 
 }  // namespace copo::learner

@@ -43,8 +43,16 @@ struct Batch {
   Vec<float> logp;     // behaviour log-probabilities
   Vec<float> rewards[3];
   Vec<float> lcf;  // the agent's u for every transition (0 without LCF)
+  // Where each transition comes from: env step within the batch, agent id, and the agent's
+  // position when it observed (for neighbour alignment checks and pictures).
+  std::vector<int> step_of;
+  std::vector<sim::AgentId> agent_of;
+  Mat<float> position;  // 2 x N
   std::vector<Segment> segments;
   Mat<float> bootstrap_obs;  // obs_dim x (cut segments)
+  // Critic inputs when they differ from the observations (MFPO, CCPPO); empty otherwise.
+  int critic_dim = 0;
+  Mat<float> critic_obs, bootstrap_critic_obs;
   long env_steps = 0;
   EpisodeMetrics metrics;
   int size() const { return static_cast<int>(obs.cols()); }
@@ -54,6 +62,8 @@ class RolloutCollector {
  public:
   explicit RolloutCollector(const TrainConfig& config);
   int obs_dim() const { return obs_dim_; }
+  // Inputs of the value networks: obs_dim, or the MFPO / CCPPO critic features.
+  int critic_dim() const { return critic_dim_; }
   int scene_obs_dim() const { return scene_->obs_dim(); }
   // Samples config.env_steps_per_batch env steps (episodes continue across batches).
   void collect(const nn::Mlp<float>& policy, const LcfDistribution& lcf, Batch& out);
@@ -67,6 +77,9 @@ class RolloutCollector {
  private:
   struct Record {
     std::vector<float> obs;
+    std::vector<float> critic;
+    int step;
+    float position[2];
     float action[2];
     float logp;
     float reward[3];
@@ -79,18 +92,28 @@ class RolloutCollector {
   void start_episode(const LcfDistribution& lcf);
   void adopt_new_agents(const sim::StepResult& r, const LcfDistribution& lcf);
   void observation(const sim::AgentStep& a, float* out) const;
-  void flush(sim::AgentId id, bool terminated, Batch& out, const float* bootstrap_obs);
+  void flush(sim::AgentId id, bool terminated, Batch& out, const float* bootstrap_obs,
+             const float* bootstrap_critic);
+  // The critic input of agent column `self` among the alive agents: its observation, then the
+  // mean-field or nearest-neighbour features (positions and observations at the same step;
+  // `actions` may be null, then neighbours' actions count as 0).
+  void critic_features(const std::vector<const sim::AgentStep*>& alive, const Mat<float>& x,
+                       const Mat<float>* actions, int self, float* out) const;
 
   TrainConfig config_;
   std::unique_ptr<sim::Scene> scene_;
   Rng rng_;
   uint64_t episode_seed_;
   int obs_dim_;
+  int critic_dim_;
   bool episode_running_ = false;
   std::unordered_map<sim::AgentId, Pending> pending_;
   nn::Mlp<float>::Workspace ws_;
   // Column buffers grown while collecting, copied into the Batch at the end.
-  std::vector<float> obs_, actions_, logp_, rewards_[3], lcf_, boot_;
+  std::vector<float> obs_, actions_, logp_, rewards_[3], lcf_, boot_, critic_, boot_critic_,
+      position_;
+  std::vector<int> step_of_;
+  std::vector<sim::AgentId> agent_of_;
 };
 
 }  // namespace copo::learner

@@ -1,5 +1,6 @@
 #include "learner/train_config.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/config_error.h"
@@ -14,6 +15,12 @@ const char* algorithm_name(Algorithm a) {
       return "copo";
     case Algorithm::kCopoFixedLcf:
       return "copo_fixed_lcf";
+    case Algorithm::kMfpo:
+      return "mfpo";
+    case Algorithm::kCl:
+      return "cl";
+    case Algorithm::kCcppo:
+      return "ccppo";
   }
   return "unknown";
 }
@@ -22,8 +29,16 @@ Algorithm parse_algorithm(const std::string& name) {
   if (name == "ipo") return Algorithm::kIpo;
   if (name == "copo") return Algorithm::kCopo;
   if (name == "copo_fixed_lcf") return Algorithm::kCopoFixedLcf;
-  throw ConfigError("algorithm",
-                    "unknown algorithm '" + name + "' (known: ipo, copo, copo_fixed_lcf)");
+  if (name == "mfpo") return Algorithm::kMfpo;
+  if (name == "cl") return Algorithm::kCl;
+  if (name == "ccppo") return Algorithm::kCcppo;
+  throw ConfigError("algorithm", "unknown algorithm '" + name +
+                                     "' (known: ipo, copo, copo_fixed_lcf, mfpo, cl, ccppo)");
+}
+
+int curriculum_agents(int full_count, long env_steps, long budget) {
+  const long stage = std::min<long>(3, budget > 0 ? (4 * env_steps) / budget : 3);
+  return std::max(1, static_cast<int>(std::lround(full_count * (stage + 1) / 4.0)));
 }
 
 void validate(const TrainConfig& c) {

@@ -7,7 +7,11 @@
 
 namespace copo::learner {
 
-enum class Algorithm { kIpo, kCopo, kCopoFixedLcf };
+// IPO: PPO on the individual reward. CoPO and its fixed-LCF ablation. MFPO: IPO with a
+// mean-field critic. CL: IPO with an agent-count curriculum. CCPPO: IPO with a critic that sees
+// the 4 nearest neighbours (concatenated).
+enum class Algorithm { kIpo, kCopo, kCopoFixedLcf, kMfpo, kCl, kCcppo };
+enum class CriticInput { kOwn, kMeanField, kConcat };
 const char* algorithm_name(Algorithm a);
 // Throws ConfigError on field "algorithm" for an unknown name.
 Algorithm parse_algorithm(const std::string& name);
@@ -35,8 +39,23 @@ struct TrainConfig {
   double lcf_init_degrees = 0.0;  // initial mean angle (and the fixed one for kCopoFixedLcf)
   double lcf_init_std = 0.1;
 
-  bool uses_lcf() const { return algorithm != Algorithm::kIpo; }
+  double mean_field_radius = 10.0;  // MFPO neighbours
+  double concat_radius = 40.0;      // CCPPO neighbours
+  int concat_neighbours = 4;
+
+  bool uses_lcf() const {
+    return algorithm == Algorithm::kCopo || algorithm == Algorithm::kCopoFixedLcf;
+  }
+  CriticInput critic_input() const {
+    if (algorithm == Algorithm::kMfpo) return CriticInput::kMeanField;
+    if (algorithm == Algorithm::kCcppo) return CriticInput::kConcat;
+    return CriticInput::kOwn;
+  }
 };
+
+// CL: the agent count for the stage of training at `env_steps` of `budget`: 25 %, 50 %, 75 %,
+// 100 % of the scene's count, switching at 1/4, 1/2 and 3/4 of the budget.
+int curriculum_agents(int full_count, long env_steps, long budget);
 
 // Checks every field; throws ConfigError naming it.
 void validate(const TrainConfig& c);

@@ -86,7 +86,7 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
     EXPECT_NO_THROW(load_experiment_file(entry.path().string())) << entry.path();
     ++loaded;
   }
-  EXPECT_EQ(loaded, 15);
+  EXPECT_EQ(loaded, 30);  // 5 scenes x 6 algorithms
 }
 
 }  // namespace
