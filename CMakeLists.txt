@@ -15,6 +15,9 @@ option(COPO_NATIVE "Compile with -march=native (binaries then only run on this C
 option(COPO_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# Let Eigen keep its GEMM blocking buffers (up to 1 MB) on the stack, so that actor inference
+# (Mlp::infer) runs without heap allocation; the same value everywhere keeps ODR intact.
+add_compile_definitions(EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 if(COPO_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -5,4 +5,4 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 bash "$ROOT/deploy/build.sh"
 cd "$BUILD"
-ctest --output-on-failure -j"$(nproc)"
+ctest --output-on-failure -j"$(nproc)" -LE long

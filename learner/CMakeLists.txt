@@ -1,7 +1,9 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
 add_library(copo_learner STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp copo_trainer.cpp)
 target_include_directories(copo_learner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(copo_learner PUBLIC copo_common copo_sim copo_proto Eigen3::Eigen)
+# OpenMP lets Eigen run the GEMMs on several threads (Eigen::setNbThreads).
+find_package(OpenMP REQUIRED)
+target_link_libraries(copo_learner PUBLIC copo_common copo_sim copo_proto Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 add_executable(copo_train copo_train_main.cpp)
 target_link_libraries(copo_train PRIVATE copo_learner CLI11::CLI11)

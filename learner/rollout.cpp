@@ -180,7 +180,7 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
     }
     actions.clear();
     Mat<float> out_policy;
-    if (n > 0) out_policy = policy.forward(x, ws_);
+    if (n > 0) out_policy = policy.infer(x, ws_);
     std::vector<float> logps(n);
     Mat<float> sampled(2, n);
     for (const auto& a : last.agents) {

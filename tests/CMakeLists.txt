@@ -17,6 +17,7 @@ gtest_discover_tests(copo_sim_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(copo_learner_tests
   nn_test.cpp
+  nn_inference_test.cpp
   ppo_losses_test.cpp
   gae_test.cpp
   copo_trainer_test.cpp
@@ -32,3 +33,10 @@ add_subdirectory(bench)
 
 add_test(NAME tools_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_smoke_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(tools_smoke PROPERTIES TIMEOUT 120)
+
+# Learning test: minutes long, so labelled "long" and left out of the default test command
+# (run it with: ctest --test-dir build -L long --output-on-failure).
+add_executable(copo_learning_tests learning_test.cpp)
+target_link_libraries(copo_learning_tests PRIVATE copo_learner GTest::gtest_main)
+add_test(NAME learning COMMAND copo_learning_tests)
+set_tests_properties(learning PROPERTIES LABELS long TIMEOUT 1800)

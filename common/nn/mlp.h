@@ -6,6 +6,7 @@
 // inputs is an (in x B) matrix, so every layer is one GEMM. The scalar type is a parameter so
 // that tests can check gradients in double while training runs in float.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <stdexcept>
@@ -115,6 +116,37 @@ class Mlp {
       if (k + 1 < num_layers()) out = out.array().tanh();
     }
     return ws.activations.back();
+  }
+
+  // Sizes `ws` for inference on up to `max_batch` samples, so that infer() does not allocate.
+  void reserve(Workspace& ws, int max_batch) const {
+    ws.activations.resize(layers_.size() + 1);
+    for (int k = 0; k < num_layers(); ++k) ws.activations[k + 1].resize(layers_[k].out, max_batch);
+  }
+  int reserved(const Workspace& ws) const {
+    return ws.activations.size() == layers_.size() + 1
+               ? static_cast<int>(ws.activations.back().cols())
+               : 0;
+  }
+
+  // Batched inference for actors: no allocation once reserve() has sized the workspace (for
+  // larger batches it grows the workspace first). Returns the first x.cols() output columns.
+  auto infer(const Eigen::Ref<const Matrix>& x, Workspace& ws) const {
+    if (x.rows() != input_size())
+      throw std::invalid_argument("Mlp::infer: input has " + std::to_string(x.rows()) +
+                                  " rows, expected " + std::to_string(input_size()));
+    const int n = static_cast<int>(x.cols());
+    if (reserved(ws) < n) reserve(ws, std::max(n, 2 * reserved(ws)));
+    for (int k = 0; k < num_layers(); ++k) {
+      auto out = ws.activations[k + 1].leftCols(n);
+      if (k == 0)
+        out.noalias() = weight(0) * x;
+      else
+        out.noalias() = weight(k) * ws.activations[k].leftCols(n);
+      out.colwise() += bias(k);
+      if (k + 1 < num_layers()) out = out.array().tanh();
+    }
+    return ws.activations.back().leftCols(n);
   }
 
   // Accumulates dL/dparams into grads() given dL/dy (output_size x B) of the last forward().
