@@ -8,6 +8,14 @@
 
 #include "common/config_error.h"
 
+// The experiment fields that map one to one onto TrainConfig members of the same name.
+#define COPO_EXPERIMENT_FIELDS(X)                                                                  \
+  X(seed)                                                                                          \
+  X(max_env_steps) X(env_steps_per_batch) X(sgd_epochs) X(minibatch) X(lr) X(clip) X(vf_clip)      \
+      X(kl_coef) X(kl_target) X(gamma_individual) X(gamma_neighbourhood) X(gamma_global) X(lambda) \
+          X(neighbourhood_radius) X(hidden) X(lcf_lr) X(lcf_epochs) X(lcf_init_degrees)            \
+              X(lcf_init_std)
+
 namespace copo::learner {
 namespace {
 
@@ -69,29 +77,10 @@ TrainConfig from_proto(const proto::Experiment& e) {
   if (e.scene().has_idm_fraction()) c.scene.idm_fraction = e.scene().idm_fraction();
   if (e.scene().has_respawn()) c.scene.respawn = e.scene().respawn();
   c.algorithm = parse_algorithm(e.algorithm());
-#define COPO_FIELD(name) \
+#define COPO_FROM(name) \
   if (e.has_##name()) c.name = e.name();
-  COPO_FIELD(seed)
-  COPO_FIELD(max_env_steps)
-  COPO_FIELD(env_steps_per_batch)
-  COPO_FIELD(sgd_epochs)
-  COPO_FIELD(minibatch)
-  COPO_FIELD(lr)
-  COPO_FIELD(clip)
-  COPO_FIELD(vf_clip)
-  COPO_FIELD(kl_coef)
-  COPO_FIELD(kl_target)
-  COPO_FIELD(gamma_individual)
-  COPO_FIELD(gamma_neighbourhood)
-  COPO_FIELD(gamma_global)
-  COPO_FIELD(lambda)
-  COPO_FIELD(neighbourhood_radius)
-  COPO_FIELD(hidden)
-  COPO_FIELD(lcf_lr)
-  COPO_FIELD(lcf_epochs)
-  COPO_FIELD(lcf_init_degrees)
-  COPO_FIELD(lcf_init_std)
-#undef COPO_FIELD
+  COPO_EXPERIMENT_FIELDS(COPO_FROM)
+#undef COPO_FROM
   c.scene = sim::resolve_scene_config(c.scene);
   validate(c);
   return c;
@@ -108,28 +97,9 @@ proto::Experiment to_proto(const TrainConfig& c) {
   s->set_idm_fraction(c.scene.idm_fraction);
   s->set_respawn(c.scene.respawn);
   e.set_algorithm(algorithm_name(c.algorithm));
-#define COPO_FIELD(name) e.set_##name(c.name);
-  COPO_FIELD(seed)
-  COPO_FIELD(max_env_steps)
-  COPO_FIELD(env_steps_per_batch)
-  COPO_FIELD(sgd_epochs)
-  COPO_FIELD(minibatch)
-  COPO_FIELD(lr)
-  COPO_FIELD(clip)
-  COPO_FIELD(vf_clip)
-  COPO_FIELD(kl_coef)
-  COPO_FIELD(kl_target)
-  COPO_FIELD(gamma_individual)
-  COPO_FIELD(gamma_neighbourhood)
-  COPO_FIELD(gamma_global)
-  COPO_FIELD(lambda)
-  COPO_FIELD(neighbourhood_radius)
-  COPO_FIELD(hidden)
-  COPO_FIELD(lcf_lr)
-  COPO_FIELD(lcf_epochs)
-  COPO_FIELD(lcf_init_degrees)
-  COPO_FIELD(lcf_init_std)
-#undef COPO_FIELD
+#define COPO_TO(name) e.set_##name(c.name);
+  COPO_EXPERIMENT_FIELDS(COPO_TO)
+#undef COPO_TO
   return e;
 }
 
