@@ -40,6 +40,7 @@ target_include_directories(copo_proto PUBLIC ${PROJECT_BINARY_DIR})
 protobuf_generate(TARGET copo_proto IMPORT_DIRS ${PROJECT_SOURCE_DIR} PROTOC_OUT_DIR ${PROJECT_BINARY_DIR})
 add_subdirectory(sim)
 add_subdirectory(learner)
+add_subdirectory(idl)
 
 if(COPO_BUILD_TESTS)
   enable_testing()

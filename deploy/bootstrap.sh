@@ -11,6 +11,7 @@ PACKAGES=(
   libcli11-dev                    # command-line flags
   libcairo2-dev                   # top-down pictures (PNG)
   libprotobuf-dev protobuf-compiler  # experiment configs and checkpoints
+  libfastrtps-dev fastddsgen fastdds-tools  # DDS transport between actors and the learner
   libgtest-dev libbenchmark-dev   # tests and benchmarks
   ffmpeg                          # copo_render --video: encodes the frames into an MP4
 )

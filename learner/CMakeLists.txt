@@ -5,5 +5,9 @@ target_include_directories(copo_learner PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)
 target_link_libraries(copo_learner PUBLIC copo_common copo_sim copo_proto Eigen3::Eigen OpenMP::OpenMP_CXX)
 
+# Conversions to and from the DDS wire types.
+add_library(copo_wire STATIC wire_format.cpp)
+target_link_libraries(copo_wire PUBLIC copo_learner copo_idl)
+
 add_executable(copo_train copo_train_main.cpp)
 target_link_libraries(copo_train PRIVATE copo_learner CLI11::CLI11)

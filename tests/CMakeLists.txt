@@ -34,6 +34,10 @@ add_subdirectory(bench)
 add_test(NAME tools_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_smoke_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(tools_smoke PROPERTIES TIMEOUT 120)
 
+add_executable(copo_wire_tests wire_format_test.cpp)
+target_link_libraries(copo_wire_tests PRIVATE copo_wire GTest::gtest_main)
+gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
+
 # Learning test: minutes long, so labelled "long" and left out of the default test command
 # (run it with: ctest --test-dir build -L long --output-on-failure).
 add_executable(copo_learning_tests learning_test.cpp)
