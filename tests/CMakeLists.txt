@@ -38,6 +38,10 @@ add_executable(copo_wire_tests wire_format_test.cpp)
 target_link_libraries(copo_wire_tests PRIVATE copo_wire GTest::gtest_main)
 gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(copo_dds_tests dds_loopback_test.cpp)
+target_link_libraries(copo_dds_tests PRIVATE copo_dds copo_wire GTest::gtest_main)
+gtest_discover_tests(copo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # Learning test: minutes long, so labelled "long" and left out of the default test command
 # (run it with: ctest --test-dir build -L long --output-on-failure).
 add_executable(copo_learning_tests learning_test.cpp)

@@ -1,0 +1,147 @@
+#include "common/dds/dds_node.h"
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <spdlog/spdlog.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <thread>
+
+namespace copo::dds {
+namespace fdds = eprosima::fastdds::dds;
+namespace {
+
+class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    const std::string text = std::string("[fastdds ") +
+                             (entry.context.category ? entry.context.category : "") + "] " +
+                             entry.message;
+    if (entry.kind == eprosima::fastdds::dds::Log::Kind::Error)
+      spdlog::error("{}", text);
+    else
+      spdlog::warn("{}", text);
+  }
+};
+
+}  // namespace
+
+void route_fastdds_log_to_spdlog() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    fdds::Log::ClearConsumers();
+    fdds::Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
+    fdds::Log::SetVerbosity(fdds::Log::Kind::Warning);
+  });
+}
+
+DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
+  if (o.domain < 0 || o.domain > 101)
+    throw DdsError("DDS domain " + std::to_string(o.domain) + " outside 0..101");
+  if (!o.shared_memory && !o.udp)
+    throw DdsError("DDS: at least one transport (shared memory or UDP) is needed");
+  route_fastdds_log_to_spdlog();
+  fdds::DomainParticipantQos pqos;  // built here, not read from the factory defaults
+  pqos.name("copo");
+  pqos.transport().use_builtin_transports = false;
+  if (o.shared_memory) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(64 * 1024 * 1024);
+    pqos.transport().user_transports.push_back(shm);
+  }
+  if (o.udp) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = 4 * 1024 * 1024;
+    udp->receiveBufferSize = 4 * 1024 * 1024;
+    pqos.transport().user_transports.push_back(udp);
+  }
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(o.domain, pqos);
+  if (!participant_)
+    throw DdsError("DDS: cannot create a participant on domain " + std::to_string(o.domain));
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (!o.partition.empty()) {
+    pub_qos.partition().push_back(o.partition.c_str());
+    sub_qos.partition().push_back(o.partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(pub_qos);
+  subscriber_ = participant_->create_subscriber(sub_qos);
+  if (!publisher_ || !subscriber_) throw DdsError("DDS: cannot create the publisher / subscriber");
+}
+
+DdsNode::~DdsNode() {
+  if (!participant_) return;
+  // Deleting every entity leaves no shared-memory files behind.
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* DdsNode::topic(const std::string& name, fdds::TypeSupport type) {
+  if (participant_->find_type(type.get_type_name()).empty() == false) {
+  } else if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("DDS: cannot register type " + type.get_type_name());
+  }
+  fdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError("DDS: cannot create topic " + name);
+  topics_.push_back(t);
+  return t;
+}
+
+fdds::DataWriter* DdsNode::create_writer(fdds::Topic* t, TopicKind kind) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.reliable_writer_qos().times.heartbeatPeriod =
+      eprosima::fastrtps::Duration_t(0, 50 * 1000 * 1000);
+  // Unbounded sequences: the generated max size would make preallocated writes fail.
+  q.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (kind == TopicKind::kStream) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.resource_limits().max_samples = options_.stream_depth;
+    q.resource_limits().max_instances = 1;
+    q.resource_limits().max_samples_per_instance = options_.stream_depth;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  }
+  fdds::DataWriter* w = publisher_->create_datawriter(t, q);
+  if (!w) throw DdsError("DDS: cannot create a writer on " + t->get_name());
+  return w;
+}
+
+fdds::DataReader* DdsNode::create_reader(fdds::Topic* t, TopicKind kind,
+                                         fdds::DataReaderListener* listener) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (kind == TopicKind::kStream) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.resource_limits().max_samples = options_.stream_depth;
+    q.resource_limits().max_instances = 1;
+    q.resource_limits().max_samples_per_instance = options_.stream_depth;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  }
+  fdds::DataReader* r = subscriber_->create_datareader(t, q, listener);
+  if (!r) throw DdsError("DDS: cannot create a reader on " + t->get_name());
+  return r;
+}
+
+bool write_with_retry(fdds::DataWriter* writer, void* sample, int attempts) {
+  for (int i = 0; i < attempts; ++i) {
+    if (writer->write(sample)) return true;
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(i));  // an immediate retry usually succeeds
+  }
+  spdlog::warn("DDS: write on {} failed {} times", writer->get_topic()->get_name(), attempts);
+  return false;
+}
+
+}  // namespace copo::dds
