@@ -41,6 +41,7 @@ protobuf_generate(TARGET copo_proto IMPORT_DIRS ${PROJECT_SOURCE_DIR} PROTOC_OUT
 add_subdirectory(sim)
 add_subdirectory(learner)
 add_subdirectory(idl)
+add_subdirectory(actor)
 
 if(COPO_BUILD_TESTS)
   enable_testing()

@@ -2,7 +2,7 @@
 # The main job until the distributed runtime exists: builds, renders the Roundabout after 200
 # steps of the rule-based driver (a top-down frame and a trajectory plot of steps 150-200),
 # benchmarks the Roundabout simulator (JSON on stdout), and trains CoPO on a small Intersection
-# for 10 k env steps in one process.
+# for 10 k env steps with a learner and two actors on loopback (deploy/train.sh).
 # Usage: deploy/demo.sh [--scene NAME] [--out DIR]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -24,7 +24,7 @@ mkdir -p "$OUT"
   --out "$OUT/$SCENE-trajectory.png"
 "$BUILD/tests/bench/copo_sim_bench" --scene "$SCENE" --steps 2000 --json | tee "$OUT/$SCENE-bench.json"
 echo "pictures: $OUT/$SCENE.png $OUT/$SCENE-trajectory.png" >&2
-# A short single-process training run (the distributed launcher comes with the runtime).
-"$BUILD/learner/copo_train" --config "$ROOT/deploy/configs/intersection_copo.pbtxt" --set num_agents=10 \
-  --steps 10240 --run-dir "$OUT/train"
+# A short distributed training run: one learner and two actors on loopback (Fast DDS).
+bash "$ROOT/deploy/train.sh" --scene intersection --algo copo --actors 2 --steps 10240 \
+  --set num_agents=10 --run-dir "$OUT/train"
 echo "learning curve: $OUT/train/progress.csv" >&2

@@ -26,6 +26,9 @@ struct IterationStats {
   double sample_seconds = 0, update_seconds = 0;
 };
 
+// Appends src to dst (segments and bootstrap indices re-based, metrics and env steps added).
+void append_batch(Batch& dst, const Batch& src);
+
 // Advantages and value targets of a batch for one stream, from the value net's predictions.
 struct StreamTargets {
   Vec<float> values, advantages, targets;
@@ -60,6 +63,8 @@ class CopoTrainer {
 
   // Runs the update on a given batch (tests); returns the stats of the update.
   IterationStats update(const Batch& batch);
+  // One iteration on a batch sampled elsewhere (the distributed learner): update + counters.
+  IterationStats train_on(const Batch& batch);
 
   const TrainConfig& config() const { return config_; }
   nn::Mlp<float>& policy() { return policy_; }

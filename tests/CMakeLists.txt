@@ -26,7 +26,7 @@ add_executable(copo_learner_tests
   baselines_test.cpp
 )
 target_compile_definitions(copo_learner_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(copo_learner_tests PRIVATE copo_learner GTest::gtest_main)
+target_link_libraries(copo_learner_tests PRIVATE copo_learner_core GTest::gtest_main)
 gtest_discover_tests(copo_learner_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(bench)
@@ -45,6 +45,9 @@ gtest_discover_tests(copo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 # Learning test: minutes long, so labelled "long" and left out of the default test command
 # (run it with: ctest --test-dir build -L long --output-on-failure).
 add_executable(copo_learning_tests learning_test.cpp)
-target_link_libraries(copo_learning_tests PRIVATE copo_learner GTest::gtest_main)
+target_link_libraries(copo_learning_tests PRIVATE copo_learner_core GTest::gtest_main)
 add_test(NAME learning COMMAND copo_learning_tests)
 set_tests_properties(learning PROPERTIES LABELS long TIMEOUT 1800)
+
+add_test(NAME train_loopback COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_loopback_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(train_loopback PROPERTIES TIMEOUT 180)
