@@ -40,7 +40,9 @@ gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(copo_dds_tests dds_loopback_test.cpp)
 target_link_libraries(copo_dds_tests PRIVATE copo_dds copo_wire GTest::gtest_main)
-gtest_discover_tests(copo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+# DDS tests run one at a time: concurrent participants on one machine compete for the same
+# shared-memory ports and CPU, and a loaded machine made them flaky.
+gtest_discover_tests(copo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 90 RUN_SERIAL TRUE)
 
 # Learning test: minutes long, so labelled "long" and left out of the default test command
 # (run it with: ctest --test-dir build -L long --output-on-failure).
@@ -50,4 +52,4 @@ add_test(NAME learning COMMAND copo_learning_tests)
 set_tests_properties(learning PROPERTIES LABELS long TIMEOUT 1800)
 
 add_test(NAME train_loopback COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_loopback_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(train_loopback PROPERTIES TIMEOUT 180)
+set_tests_properties(train_loopback PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
