@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   try {
     copo::init_logging(log_level);
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
+    const uint64_t digest =
+        copo::learner::config_digest(c);  // of the config as the learner reads it
     c.seed = c.seed * 1000003ULL + 7919ULL * (actor_id + 1);  // independent sampling per actor
     c.env_steps_per_batch = fragment_length;
     copo::learner::RolloutCollector collector(c);
@@ -82,8 +84,8 @@ int main(int argc, char** argv) {
       if (!have_policy || policies.matched() == 0) continue;
       copo::learner::Batch b;
       collector.collect(policy, lcf, b);
-      copo::wire::TrajectoryFragment f =
-          copo::learner::to_fragment(b, {run_id, actor_id, sequence++, version, c.scene.scene});
+      copo::wire::TrajectoryFragment f = copo::learner::to_fragment(
+          b, {run_id, actor_id, sequence++, version, c.scene.scene, digest});
       copo::dds::write_with_retry(writer, &f);
     }
     spdlog::info("actor {} sent {} fragments", actor_id, sequence);

@@ -44,10 +44,11 @@ int main(int argc, char** argv) {
   try {
     copo::init_logging(log_level);
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
+    // The digest is of the config file as the actors read it (before this process's overrides).
+    const uint64_t digest = copo::learner::config_digest(c);
     if (steps > 0) c.max_env_steps = steps;
     copo::learner::CopoTrainer trainer(c);
     if (!resume_path.empty()) trainer.restore(copo::learner::read_checkpoint_file(resume_path));
-    const uint64_t digest = copo::learner::config_digest(c);
     std::filesystem::create_directories(run_dir);
     std::ofstream csv(run_dir + "/progress.csv");
     csv << "iteration,env_steps,agent_steps,agents_ended,success_rate,crash_rate,out_of_road_rate,"
@@ -88,7 +89,11 @@ int main(int argc, char** argv) {
         auto f = inbox.pop(500ms);
         if (!f) {
           if (std::chrono::steady_clock::now() - last_wait_log > 10s) {
-            spdlog::info("waiting for fragments ({} actors matched)", inbox.matched());
+            long rejects = 0;
+            for (const auto& [k, v] : rejected) rejects += v;
+            spdlog::info("waiting for fragments ({} actors matched, {} rejected so far{})",
+                         inbox.matched(), rejects,
+                         rejected.empty() ? "" : ", last reason: " + rejected.rbegin()->first);
             last_wait_log = std::chrono::steady_clock::now();
           }
           continue;
@@ -97,6 +102,8 @@ int main(int argc, char** argv) {
         const long current = trainer.iteration();
         if (f->run_id() != run_id)
           reason = "run id";
+        else if (f->config_digest() != digest)
+          reason = "config digest";
         else if (static_cast<long>(f->policy_version()) > current)
           reason = "policy version from the future";
         else if (current - static_cast<long>(f->policy_version()) > max_policy_lag)

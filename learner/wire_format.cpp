@@ -34,6 +34,7 @@ wire::TrajectoryFragment to_fragment(const Batch& b, const FragmentHeader& h) {
   f.actor_id(h.actor_id);
   f.sequence_number(h.sequence_number);
   f.policy_version(h.policy_version);
+  f.config_digest(h.config_digest);
   f.scene(h.scene);
   f.obs_dim(b.obs_dim);
   const bool own_critic = b.critic_obs.size() == 0;

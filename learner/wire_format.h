@@ -26,6 +26,7 @@ struct FragmentHeader {
   uint64_t sequence_number = 0;
   uint64_t policy_version = 0;
   std::string scene;
+  uint64_t config_digest = 0;
 };
 
 // FNV-1a over the serialised experiment config: actors and learner compare it.

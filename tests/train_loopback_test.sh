@@ -12,9 +12,9 @@ scene { name: "intersection" num_agents: 6 }
 algorithm: "copo"
 env_steps_per_batch: 200
 hidden: 32
-max_env_steps: 400
+max_env_steps: 1000
 CFG
-COPO_BUILD_DIR="$BUILD" timeout 120 bash "$ROOT/deploy/train.sh" --config "$TMP/small.pbtxt" --actors 2 \
+COPO_BUILD_DIR="$BUILD" timeout 120 bash "$ROOT/deploy/train.sh" --config "$TMP/small.pbtxt" --actors 2 --steps 400 \
   --fragment-length 50 --run-dir "$TMP/run" --domain $((80 + $$ % 20)) > "$TMP/out.log" 2>&1 || {
   cat "$TMP/out.log"; echo "FAIL: train.sh failed"; exit 1; }
 rows=$(($(wc -l < "$TMP/run/progress.csv") - 1))
