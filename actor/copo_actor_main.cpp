@@ -3,23 +3,17 @@
 // (behaviour log-probs travel with the data). Stops on SIGINT / SIGTERM, or when the learner has
 // been gone for --learner-timeout seconds.
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 
 #include "common/dds/dds_node.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
+#include "common/stop_signal.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/experiment_config.h"
 #include "learner/rollout.h"
 #include "learner/wire_format.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace std::chrono_literals;
@@ -61,15 +55,14 @@ int main(int argc, char** argv) {
         node.create_writer(node.topic(copo::dds::kFragmentTopic,
                                       TypeSupport(new copo::wire::TrajectoryFragmentPubSubType())),
                            copo::dds::TopicKind::kStream);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    copo::install_stop_handlers();
     spdlog::info("actor {} of run {} on domain {}: waiting for the first policy", actor_id, run_id,
                  domain);
     uint64_t version = 0;
     bool have_policy = false;
     auto last_learner = std::chrono::steady_clock::now();
     uint64_t sequence = 0;
-    while (!g_stop) {
+    while (!copo::stop_requested()) {
       // Take the newest policy that has arrived.
       for (auto u = policies.pop(have_policy ? 0ms : 500ms); u; u = policies.pop(0ms)) {
         copo::learner::apply_policy_update(*u, policy, lcf);

@@ -3,9 +3,7 @@
 // counts rejects by reason, trains on every env_steps_per_batch env steps and publishes the new
 // policy; writes progress.csv and checkpoints like copo_train.
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,16 +12,12 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
+#include "common/stop_signal.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
 #include "learner/wire_format.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace std::chrono_literals;
@@ -74,8 +68,7 @@ int main(int argc, char** argv) {
       copo::dds::write_with_retry(policy_writer, &u);
     };
     publish();
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    copo::install_stop_handlers();
     spdlog::info("learner {} on domain {}: waiting for fragments ({} env steps per batch)", run_id,
                  domain, c.env_steps_per_batch);
     std::map<std::string, long> rejected;
@@ -83,9 +76,9 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     auto last_wait_log = start;
-    while (trainer.env_steps() < c.max_env_steps && !g_stop) {
+    while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
       copo::learner::Batch acc;
-      while (acc.env_steps < c.env_steps_per_batch && !g_stop) {
+      while (acc.env_steps < c.env_steps_per_batch && !copo::stop_requested()) {
         auto f = inbox.pop(500ms);
         if (!f) {
           if (std::chrono::steady_clock::now() - last_wait_log > 10s) {
@@ -125,7 +118,7 @@ int main(int argc, char** argv) {
         ++fragments;
         copo::learner::append_batch(acc, b);
       }
-      if (g_stop) break;
+      if (copo::stop_requested()) break;
       const copo::learner::IterationStats s = trainer.train_on(acc);
       publish();
       const double elapsed =

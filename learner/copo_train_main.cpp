@@ -1,15 +1,14 @@
 // copo_train: single-process training (sampling and CoPO / IPO updates in one process).
 // Writes RUN_DIR/progress.csv, one row per iteration, and prints one progress line each.
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 
 #include "common/logging.h"
+#include "common/stop_signal.h"
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
@@ -25,9 +24,6 @@ std::string clock_text(double seconds) {
     std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
   return buf;
 }
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
 
 }  // namespace
 
@@ -112,8 +108,7 @@ int main(int argc, char** argv) {
       spdlog::info("resumed from {} at iteration {}, {} env steps", resume_path,
                    trainer.iteration(), trainer.env_steps());
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    copo::install_stop_handlers();
     auto save = [&] {
       copo::learner::write_checkpoint_file(ckpt_path, trainer.checkpoint());
       spdlog::info("checkpoint written: {} (iteration {}, {} env steps)", ckpt_path,
@@ -126,7 +121,7 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     using copo::sim::Termination;
-    while (trainer.env_steps() < c.max_env_steps && !g_stop) {
+    while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
       const copo::learner::IterationStats s = trainer.train_iteration();
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -156,7 +151,7 @@ int main(int argc, char** argv) {
       if (s.iteration % checkpoint_every == 0) save();
     }
     save();
-    if (g_stop) spdlog::info("stopped by signal");
+    if (copo::stop_requested()) spdlog::info("stopped by signal");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_train: error: %s\n", e.what());
     return 2;

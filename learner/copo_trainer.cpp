@@ -136,18 +136,8 @@ IterationStats CopoTrainer::train_iteration() {
         curriculum_agents(config_.scene.num_agents, env_steps_, config_.max_env_steps));
   collector_->collect(policy_, lcf_, batch_);
   const auto t1 = Clock::now();
-  IterationStats st = update(batch_);
-  const auto t2 = Clock::now();
-  env_steps_ += batch_.env_steps;
-  agent_steps_ += batch_.size();
-  ++iteration_;
-  st.iteration = iteration_;
-  st.env_steps = env_steps_;
-  st.agent_steps = agent_steps_;
-  st.batch_agent_steps = batch_.size();
-  st.metrics = batch_.metrics;
+  IterationStats st = train_on(batch_);
   st.sample_seconds = std::chrono::duration<double>(t1 - t0).count();
-  st.update_seconds = std::chrono::duration<double>(t2 - t1).count();
   return st;
 }
 

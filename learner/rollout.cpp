@@ -23,8 +23,8 @@ RolloutCollector::RolloutCollector(const TrainConfig& config)
 }
 
 void RolloutCollector::critic_features(const std::vector<const sim::AgentStep*>& alive,
-                                       const Mat<float>& x, const Mat<float>* actions, int self,
-                                       float* out) const {
+                                       const Eigen::Ref<const Mat<float>>& x, const float* actions,
+                                       int self, float* out) const {
   std::fill(out, out + critic_dim_, 0.0f);
   std::copy(x.col(self).data(), x.col(self).data() + obs_dim_, out);
   const sim::AgentStep& me = *alive[self];
@@ -38,7 +38,7 @@ void RolloutCollector::critic_features(const std::vector<const sim::AgentStep*>&
       ++count;
       for (int k = 0; k < obs_dim_; ++k) out[obs_dim_ + k] += x(k, j);
       if (actions)
-        for (int k = 0; k < 2; ++k) out[2 * obs_dim_ + k] += (*actions)(k, j);
+        for (int k = 0; k < 2; ++k) out[2 * obs_dim_ + k] += actions[2 * j + k];
     }
     if (count > 0)
       for (int k = obs_dim_; k < critic_dim_; ++k) out[k] /= count;
@@ -60,8 +60,8 @@ void RolloutCollector::critic_features(const std::vector<const sim::AgentStep*>&
     const int j = near[n].second;
     std::copy(x.col(j).data(), x.col(j).data() + obs_dim_, slot);
     if (actions) {
-      slot[obs_dim_] = (*actions)(0, j);
-      slot[obs_dim_ + 1] = (*actions)(1, j);
+      slot[obs_dim_] = actions[2 * j];
+      slot[obs_dim_ + 1] = actions[2 * j + 1];
     }
   }
 }
@@ -107,24 +107,23 @@ void RolloutCollector::flush(sim::AgentId id, bool terminated, Batch& out,
   auto it = pending_.find(id);
   if (it == pending_.end()) return;
   Pending& p = it->second;
-  if (!p.records.empty()) {
+  if (p.count > 0) {
     Segment seg;
     seg.start = static_cast<int>(logp_.size());
-    seg.length = static_cast<int>(p.records.size());
+    seg.length = p.count;
     seg.terminated = terminated;
-    for (const Record& rec : p.records) {
-      obs_.insert(obs_.end(), rec.obs.begin(), rec.obs.end());
-      actions_.push_back(rec.action[0]);
-      actions_.push_back(rec.action[1]);
-      logp_.push_back(rec.logp);
-      for (int s = 0; s < 3; ++s) rewards_[s].push_back(rec.reward[s]);
-      lcf_.push_back(static_cast<float>(p.u));
-      critic_.insert(critic_.end(), rec.critic.begin(), rec.critic.end());
-      step_of_.push_back(rec.step);
-      agent_of_.push_back(id);
-      position_.push_back(rec.position[0]);
-      position_.push_back(rec.position[1]);
-    }
+    auto append = [](std::vector<float>& dst, const std::vector<float>& src) {
+      dst.insert(dst.end(), src.begin(), src.end());
+    };
+    append(obs_, p.obs);
+    append(critic_, p.critic);
+    append(actions_, p.actions);
+    append(logp_, p.logp);
+    for (int s = 0; s < 3; ++s) append(rewards_[s], p.rewards[s]);
+    append(position_, p.position);
+    lcf_.insert(lcf_.end(), p.count, static_cast<float>(p.u));
+    step_of_.insert(step_of_.end(), p.steps.begin(), p.steps.end());
+    agent_of_.insert(agent_of_.end(), p.count, id);
     if (!terminated) {
       seg.bootstrap = static_cast<int>(boot_.size() / obs_dim_);
       boot_.insert(boot_.end(), bootstrap_obs, bootstrap_obs + obs_dim_);
@@ -132,7 +131,7 @@ void RolloutCollector::flush(sim::AgentId id, bool terminated, Batch& out,
         boot_critic_.insert(boot_critic_.end(), bootstrap_critic, bootstrap_critic + critic_dim_);
     }
     out.segments.push_back(seg);
-    p.records.clear();
+    p.clear();
   }
   if (terminated) pending_.erase(it);
 }
@@ -158,44 +157,41 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   std::vector<float> critic_buf(critic_dim_);
   if (!episode_running_) start_episode(lcf);
 
-  Mat<float> x;
+  // Per-step buffers that keep their capacity across steps.
+  std::vector<float> x_buf, sampled, logps;
+  std::vector<int> column_of_id;  // agent id -> column among this step's alive agents
   std::vector<sim::AgentAction> actions;
   std::vector<const sim::AgentStep*> acted;
-  std::vector<float> acted_reward;
-  std::unordered_map<sim::AgentId, int> column_of;
   for (int t = 0; t < config_.env_steps_per_batch; ++t) {
     const sim::StepResult& last = scene_->last();
     // Batched policy forward over the alive agents.
-    int n = 0;
-    for (const auto& a : last.agents) n += !a.done;
-    x.resize(obs_dim_, n);
-    column_of.clear();
-    int c = 0;
     alive.clear();
-    for (const auto& a : last.agents) {
-      if (a.done) continue;
-      observation(a, x.col(c).data());
-      alive.push_back(&a);
-      column_of[a.id] = c++;
+    for (const auto& a : last.agents)
+      if (!a.done) alive.push_back(&a);
+    const int n = static_cast<int>(alive.size());
+    x_buf.resize(static_cast<size_t>(obs_dim_) * n);
+    Eigen::Map<Mat<float>> x(x_buf.data(), obs_dim_, n);
+    column_of_id.assign(scene_->agents_spawned(), -1);
+    for (int c = 0; c < n; ++c) {
+      observation(*alive[c], x.col(c).data());
+      column_of_id[alive[c]->id] = c;
     }
     actions.clear();
-    Mat<float> out_policy;
-    if (n > 0) out_policy = policy.infer(x, ws_);
-    std::vector<float> logps(n);
-    Mat<float> sampled(2, n);
-    for (const auto& a : last.agents) {
-      if (a.done) continue;
-      const int col = column_of[a.id];
-      double logp = 0.0;
-      for (int k = 0; k < 2; ++k) {
-        const double mean = out_policy(k, col), log_std = out_policy(2 + k, col);
-        const double eps = rng_.normal();
-        const double act = mean + std::exp(log_std) * eps;
-        sampled(k, col) = static_cast<float>(act);
-        logp += -0.5 * eps * eps - log_std - kHalfLog2Pi;
+    sampled.resize(2 * static_cast<size_t>(n));
+    logps.resize(n);
+    if (n > 0) {
+      const auto out_policy = policy.infer(x, ws_);
+      for (int col = 0; col < n; ++col) {
+        double logp = 0.0;
+        for (int k = 0; k < 2; ++k) {
+          const double mean = out_policy(k, col), log_std = out_policy(2 + k, col);
+          const double eps = rng_.normal();
+          sampled[2 * col + k] = static_cast<float>(mean + std::exp(log_std) * eps);
+          logp += -0.5 * eps * eps - log_std - kHalfLog2Pi;
+        }
+        logps[col] = static_cast<float>(logp);
+        actions.push_back({alive[col]->id, {sampled[2 * col], sampled[2 * col + 1]}});
       }
-      logps[col] = static_cast<float>(logp);
-      actions.push_back({a.id, {sampled(0, col), sampled(1, col)}});
     }
     const sim::StepResult& r = scene_->step(actions);
     ++out.env_steps;
@@ -220,23 +216,22 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
         }
       }
       Pending& p = pending_.at(a->id);
-      Record rec;
-      const int col = column_of.at(a->id);
-      rec.obs.assign(x.col(col).data(), x.col(col).data() + obs_dim_);
-      rec.step = t;
-      rec.position[0] = static_cast<float>(alive[col]->info.x);
-      rec.position[1] = static_cast<float>(alive[col]->info.y);
+      const int col = column_of_id.at(a->id);
+      p.obs.insert(p.obs.end(), x.col(col).data(), x.col(col).data() + obs_dim_);
+      p.steps.push_back(t);
+      p.position.push_back(static_cast<float>(alive[col]->info.x));
+      p.position.push_back(static_cast<float>(alive[col]->info.y));
       if (!own_critic) {
-        critic_features(alive, x, &sampled, col, critic_buf.data());
-        rec.critic = critic_buf;
+        critic_features(alive, x, sampled.data(), col, critic_buf.data());
+        p.critic.insert(p.critic.end(), critic_buf.begin(), critic_buf.end());
       }
-      rec.action[0] = sampled(0, col);
-      rec.action[1] = sampled(1, col);
-      rec.logp = logps[col];
-      rec.reward[kIndividual] = a->reward;
-      rec.reward[kNeighbourhood] = count > 0 ? static_cast<float>(sum / count) : 0.0f;
-      rec.reward[kGlobal] = static_cast<float>(global);
-      p.records.push_back(std::move(rec));
+      p.actions.push_back(sampled[2 * col]);
+      p.actions.push_back(sampled[2 * col + 1]);
+      p.logp.push_back(logps[col]);
+      p.rewards[kIndividual].push_back(a->reward);
+      p.rewards[kNeighbourhood].push_back(count > 0 ? static_cast<float>(sum / count) : 0.0f);
+      p.rewards[kGlobal].push_back(static_cast<float>(global));
+      ++p.count;
       p.reward_sum += a->reward;
       if (a->done) {
         EpisodeMetrics& m = out.metrics;
@@ -257,7 +252,7 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   alive.clear();
   for (const auto& a : scene_->last().agents)
     if (!a.done && pending_.count(a.id)) alive.push_back(&a);
-  x.resize(obs_dim_, static_cast<int>(alive.size()));
+  Mat<float> x(obs_dim_, static_cast<int>(alive.size()));
   for (int k = 0; k < static_cast<int>(alive.size()); ++k) observation(*alive[k], x.col(k).data());
   for (int k = 0; k < static_cast<int>(alive.size()); ++k) {
     if (!own_critic) critic_features(alive, x, nullptr, k, critic_buf.data());

@@ -75,19 +75,21 @@ class RolloutCollector {
   void restore(const Rng::State& rng, uint64_t next_episode_seed);
 
  private:
-  struct Record {
-    std::vector<float> obs;
-    std::vector<float> critic;
-    int step;
-    float position[2];
-    float action[2];
-    float logp;
-    float reward[3];
-  };
+  // An agent's transitions not yet flushed into the batch, in flat per-field buffers (they grow
+  // once per agent and are reused, so a step allocates nothing per transition).
   struct Pending {
     double u = 0.0;
     double reward_sum = 0.0;
-    std::vector<Record> records;
+    int count = 0;
+    std::vector<float> obs, critic, actions, logp, rewards[3], position;
+    std::vector<int> steps;
+    void clear() {
+      count = 0;
+      for (auto* v :
+           {&obs, &critic, &actions, &logp, &rewards[0], &rewards[1], &rewards[2], &position})
+        v->clear();
+      steps.clear();
+    }
   };
   void start_episode(const LcfDistribution& lcf);
   void adopt_new_agents(const sim::StepResult& r, const LcfDistribution& lcf);
@@ -97,8 +99,10 @@ class RolloutCollector {
   // The critic input of agent column `self` among the alive agents: its observation, then the
   // mean-field or nearest-neighbour features (positions and observations at the same step;
   // `actions` may be null, then neighbours' actions count as 0).
-  void critic_features(const std::vector<const sim::AgentStep*>& alive, const Mat<float>& x,
-                       const Mat<float>* actions, int self, float* out) const;
+  // `actions`: 2 x alive.size() column-major, or null.
+  void critic_features(const std::vector<const sim::AgentStep*>& alive,
+                       const Eigen::Ref<const Mat<float>>& x, const float* actions, int self,
+                       float* out) const;
 
   TrainConfig config_;
   std::unique_ptr<sim::Scene> scene_;

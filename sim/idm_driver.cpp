@@ -19,9 +19,8 @@ int IdmDriver::target_lane(AgentId id) const {
 
 void IdmDriver::observe(const Scene& scene) {
   bodies_.clear();
-  std::vector<VehicleView> views;
-  scene.vehicles(views);
-  for (const VehicleView& v : views)
+  scene.vehicles(views_);
+  for (const VehicleView& v : views_)
     bodies_.push_back({v.id, v.x, v.y, v.heading, v.obstacle ? 0.0 : v.speed_kmh, 0.5 * v.length,
                        scene.agent(v.id)});
   for (const StaticBox& b : scene.spec().static_boxes)

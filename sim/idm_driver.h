@@ -80,6 +80,7 @@ class IdmDriver {
 
   IdmParams p_;
   std::vector<Body> bodies_;
+  std::vector<VehicleView> views_;  // reused every step
   std::vector<Memory> memory_;
 };
 

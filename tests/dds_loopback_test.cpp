@@ -65,7 +65,8 @@ TEST(DdsLoopback, FragmentsArriveReliablyInOrder) {
   }
   for (int k = 0; k < count; ++k) {
     auto f = inbox.pop(30s);
-    ASSERT_NE(f, nullptr) << "fragment " << k << " did not arrive (" << inbox.matched() << " matched)";
+    ASSERT_NE(f, nullptr) << "fragment " << k << " did not arrive (" << inbox.matched()
+                          << " matched)";
     EXPECT_EQ(f->sequence_number(), static_cast<uint64_t>(k));
     const learner::Batch b = learner::from_fragment(*f);
     EXPECT_EQ(b.obs, batch.obs);

@@ -78,8 +78,8 @@ DdsNode::~DdsNode() {
 }
 
 fdds::Topic* DdsNode::topic(const std::string& name, fdds::TypeSupport type) {
-  if (participant_->find_type(type.get_type_name()).empty() == false) {
-  } else if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+  if (participant_->find_type(type.get_type_name()).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("DDS: cannot register type " + type.get_type_name());
   }
   fdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
@@ -88,25 +88,36 @@ fdds::Topic* DdsNode::topic(const std::string& name, fdds::TypeSupport type) {
   return t;
 }
 
-fdds::DataWriter* DdsNode::create_writer(fdds::Topic* t, TopicKind kind) {
-  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+namespace {
+
+// The QoS that writers and readers of one topic kind share (DataWriterQos and DataReaderQos
+// have the same policy accessors).
+template <typename Qos>
+void topic_kind_qos(Qos& q, TopicKind kind, int stream_depth) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.reliable_writer_qos().times.heartbeatPeriod =
-      eprosima::fastrtps::Duration_t(0, 50 * 1000 * 1000);
   // Unbounded sequences: the generated max size would make preallocated writes fail.
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   if (kind == TopicKind::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    q.resource_limits().max_samples = options_.stream_depth;
+    q.resource_limits().max_samples = stream_depth;
     q.resource_limits().max_instances = 1;
-    q.resource_limits().max_samples_per_instance = options_.stream_depth;
+    q.resource_limits().max_samples_per_instance = stream_depth;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   } else {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
     q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   }
+}
+
+}  // namespace
+
+fdds::DataWriter* DdsNode::create_writer(fdds::Topic* t, TopicKind kind) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  topic_kind_qos(q, kind, options_.stream_depth);
+  q.reliable_writer_qos().times.heartbeatPeriod =
+      eprosima::fastrtps::Duration_t(0, 50 * 1000 * 1000);
   fdds::DataWriter* w = publisher_->create_datawriter(t, q);
   if (!w) throw DdsError("DDS: cannot create a writer on " + t->get_name());
   return w;
@@ -115,20 +126,7 @@ fdds::DataWriter* DdsNode::create_writer(fdds::Topic* t, TopicKind kind) {
 fdds::DataReader* DdsNode::create_reader(fdds::Topic* t, TopicKind kind,
                                          fdds::DataReaderListener* listener) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  if (kind == TopicKind::kStream) {
-    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    q.resource_limits().max_samples = options_.stream_depth;
-    q.resource_limits().max_instances = 1;
-    q.resource_limits().max_samples_per_instance = options_.stream_depth;
-    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  } else {
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = 1;
-    q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  }
+  topic_kind_qos(q, kind, options_.stream_depth);
   fdds::DataReader* r = subscriber_->create_datareader(t, q, listener);
   if (!r) throw DdsError("DDS: cannot create a reader on " + t->get_name());
   return r;
