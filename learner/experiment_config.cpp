@@ -9,14 +9,29 @@
 #include "common/config_error.h"
 
 // The experiment fields that map one to one onto TrainConfig members of the same name.
-#define COPO_EXPERIMENT_FIELDS(X)                                                                  \
-  X(seed)                                                                                          \
-  X(max_env_steps)                                                                                 \
-  X(env_steps_per_batch)                                                                           \
-  X(sgd_epochs)                                                                                    \
-  X(minibatch) X(lr) X(clip) X(vf_clip) X(kl_coef) X(kl_target) X(gamma_individual)                \
-      X(gamma_neighbourhood) X(gamma_global) X(lambda) X(neighbourhood_radius) X(hidden) X(lcf_lr) \
-          X(lcf_epochs) X(lcf_init_degrees) X(lcf_init_std)
+// clang-format off
+#define COPO_EXPERIMENT_FIELDS(X) \
+  X(seed) \
+  X(max_env_steps) \
+  X(env_steps_per_batch) \
+  X(sgd_epochs) \
+  X(minibatch) \
+  X(lr) \
+  X(clip) \
+  X(vf_clip) \
+  X(kl_coef) \
+  X(kl_target) \
+  X(gamma_individual) \
+  X(gamma_neighbourhood) \
+  X(gamma_global) \
+  X(lambda) \
+  X(neighbourhood_radius) \
+  X(hidden) \
+  X(lcf_lr) \
+  X(lcf_epochs) \
+  X(lcf_init_degrees) \
+  X(lcf_init_std)
+// clang-format on
 
 namespace copo::learner {
 namespace {
