@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
     copo::dds::DdsOptions o;
     o.domain = domain;
     o.partition = run_id;
-    copo::dds::DdsNode node(o);
+    // The listener outlives the participant (see copo_learner).
     copo::dds::QueueReader<copo::wire::PolicyUpdate> policies(4);
+    copo::dds::DdsNode node(o);
     using eprosima::fastdds::dds::TypeSupport;
     node.create_reader(
         node.topic(copo::dds::kPolicyTopic, TypeSupport(new copo::wire::PolicyUpdatePubSubType())),

@@ -52,8 +52,10 @@ int main(int argc, char** argv) {
     copo::dds::DdsOptions o;
     o.domain = domain;
     o.partition = run_id;
-    copo::dds::DdsNode node(o);
+    // The listener must outlive the participant (declared first, destroyed last): the transport
+    // thread may still deliver samples while the node shuts down.
     copo::dds::QueueReader<copo::wire::TrajectoryFragment> inbox(256);
+    copo::dds::DdsNode node(o);
     using eprosima::fastdds::dds::TypeSupport;
     node.create_reader(node.topic(copo::dds::kFragmentTopic,
                                   TypeSupport(new copo::wire::TrajectoryFragmentPubSubType())),

@@ -47,9 +47,9 @@ learner::Batch real_batch() {
 
 TEST(DdsLoopback, FragmentsArriveReliablyInOrder) {
   const learner::Batch batch = real_batch();
+  dds::QueueReader<wire::TrajectoryFragment> inbox(64);  // outlives the participants
   dds::DdsNode learner_node(options("frag"));
   dds::DdsNode actor_node(options("frag"));
-  dds::QueueReader<wire::TrajectoryFragment> inbox(64);
   auto* rt =
       learner_node.topic("copo_fragments", TypeSupport(new wire::TrajectoryFragmentPubSubType()));
   learner_node.create_reader(rt, dds::TopicKind::kStream, &inbox);
@@ -86,8 +86,8 @@ TEST(DdsLoopback, LateReaderGetsTheLatestPolicyOnly) {
     wire::PolicyUpdate u = learner::to_policy_update(policy, lcf, v, "run", -1, 40, 1);
     ASSERT_TRUE(dds::write_with_retry(writer, &u));
   }
-  dds::DdsNode actor_node(options("policy"));
   dds::QueueReader<wire::PolicyUpdate> inbox(4);
+  dds::DdsNode actor_node(options("policy"));
   auto* rt = actor_node.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType()));
   actor_node.create_reader(rt, dds::TopicKind::kLatest, &inbox);
   auto u = inbox.pop(10s);
@@ -99,9 +99,9 @@ TEST(DdsLoopback, LateReaderGetsTheLatestPolicyOnly) {
 }
 
 TEST(DdsLoopback, OtherRunsPartitionSeesNothing) {
+  dds::QueueReader<wire::Heartbeat> inbox(4);
   dds::DdsNode writer_node(options("mine"));
   dds::DdsNode other_node(options("theirs"));
-  dds::QueueReader<wire::Heartbeat> inbox(4);
   auto* rt = other_node.topic("copo_heartbeat", TypeSupport(new wire::HeartbeatPubSubType()));
   other_node.create_reader(rt, dds::TopicKind::kStream, &inbox);
   auto* wt = writer_node.topic("copo_heartbeat", TypeSupport(new wire::HeartbeatPubSubType()));

@@ -77,7 +77,8 @@ class DdsNode {
 // when every attempt failed.
 bool write_with_retry(eprosima::fastdds::dds::DataWriter* writer, void* sample, int attempts = 5);
 
-// A reader that takes every sample into a bounded queue on the transport thread.
+// A reader that takes every sample into a bounded queue on the transport thread. It must outlive
+// the DdsNode whose reader it listens to (declare it before the node).
 template <typename T>
 class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
  public:
