@@ -1,3 +1,3 @@
 # The simulator actor process (Fast DDS).
 add_executable(copo_actor copo_actor_main.cpp)
-target_link_libraries(copo_actor PRIVATE copo_wire copo_dds CLI11::CLI11)
+target_link_libraries(copo_actor PRIVATE copo_heartbeat CLI11::CLI11)

@@ -1,52 +1,90 @@
-// copo_actor: steps scenes with the latest policy it received over Fast DDS and publishes
-// trajectory fragments of `--fragment-length` env steps; keeps sampling while the learner trains
-// (behaviour log-probs travel with the data). Stops on SIGINT / SIGTERM, or when the learner has
-// been gone for --learner-timeout seconds.
+// copo_actor: steps one or more scenes with the latest policy it received over Fast DDS and
+// publishes trajectory fragments of `--fragment-length` env steps. Asynchronous by default: it
+// keeps sampling while the learner trains (behaviour log-probs travel with the data). When the
+// learner runs synchronously (max_policy_lag 0) it samples exactly one fragment per policy
+// version. It pauses while the learner is silent (a restarted learner is picked up), exits when
+// the learner announces the end of the run, on SIGINT / SIGTERM, or after --learner-timeout.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <memory>
+#include <vector>
 
-#include "common/dds/dds_node.h"
+#include "common/dds/dds_flags.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
 #include "common/stop_signal.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/experiment_config.h"
+#include "learner/heartbeat.h"
 #include "learner/rollout.h"
 #include "learner/wire_format.h"
 
+namespace {
+
+// Actor 0's first scene samples with the config's own seed, so that a synchronous run with one
+// actor reproduces copo_train; every other (actor, scene) pair gets an independent stream.
+uint64_t sampling_seed(uint64_t seed, int actor, int scene) {
+  if (actor == 0 && scene == 0) return seed;
+  return seed * 1000003ULL + 7919ULL * (static_cast<uint64_t>(actor) * 64 + scene + 1);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace std::chrono_literals;
+  using Clock = std::chrono::steady_clock;
   CLI::App app{"Simulator actor: samples fragments for copo_learner"};
   std::string config_path, run_id = "run", log_level;
-  int actor_id = 0, domain = 0, fragment_length = 200, learner_timeout = 30;
+  int actor_id = 0, fragment_length = 200, scenes = 1;
+  double run_ahead = 2.0;
+  double learner_timeout = 0, learner_silence = 3.0;
+  copo::dds::DdsFlags dds;
   app.add_option("--config", config_path, "experiment config (the learner's)")->required();
-  app.add_option("--actor-id", actor_id, "this actor's id (also offsets its seeds)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--actor-id", actor_id, "this actor's id (also selects its seeds)")
+      ->check(CLI::Range(0, 1 << 20));
   app.add_option("--run-id", run_id, "DDS partition of the run");
-  app.add_option("--domain", domain, "DDS domain (0..101)")->check(CLI::Range(0, 101));
   app.add_option("--fragment-length", fragment_length, "env steps per fragment")
       ->check(CLI::PositiveNumber);
-  app.add_option("--learner-timeout", learner_timeout, "seconds without a learner before exiting");
+  app.add_option("--scenes", scenes, "scenes stepped by this actor, in turn")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--learner-timeout", learner_timeout,
+                 "exit after this many seconds without a learner (0: wait for one forever)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--learner-silence", learner_silence,
+                 "seconds without a learner heartbeat before pausing")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--run-ahead", run_ahead,
+                 "asynchronous mode: batches (this actor's share) sampled per policy version "
+                 "before waiting for the next one; bounds staleness and leaves the CPU to the "
+                 "learner (0: no bound)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "log level");
+  copo::dds::add_dds_flags(app, dds);
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
+    copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(dds);
+    o.partition = run_id;
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
-    const uint64_t digest =
-        copo::learner::config_digest(c);  // of the config as the learner reads it
-    c.seed = c.seed * 1000003ULL + 7919ULL * (actor_id + 1);  // independent sampling per actor
+    const uint64_t digest = copo::learner::config_digest(c);  // as the learner computes it
+    const long c_batch = c.env_steps_per_batch;
     c.env_steps_per_batch = fragment_length;
-    copo::learner::RolloutCollector collector(c);
-    copo::nn::Mlp<float> policy({collector.obs_dim(), c.hidden, c.hidden, 4});
+    std::vector<std::unique_ptr<copo::learner::RolloutCollector>> collectors;
+    for (int k = 0; k < scenes; ++k) {
+      copo::learner::TrainConfig ck = c;
+      ck.seed = sampling_seed(c.seed, actor_id, k);
+      collectors.push_back(std::make_unique<copo::learner::RolloutCollector>(ck));
+    }
+    copo::nn::Mlp<float> policy({collectors[0]->obs_dim(), c.hidden, c.hidden, 4});
     copo::learner::LcfDistribution lcf;
     Eigen::setNbThreads(1);  // inference on one thread, without allocation
 
-    copo::dds::DdsOptions o;
-    o.domain = domain;
-    o.partition = run_id;
-    // The listener outlives the participant (see copo_learner).
+    // The listeners outlive the participant (see copo_learner).
     copo::dds::QueueReader<copo::wire::PolicyUpdate> policies(4);
+    copo::learner::PeerMonitor peers(run_id, digest);
     copo::dds::DdsNode node(o);
     using eprosima::fastdds::dds::TypeSupport;
     node.create_reader(
@@ -56,33 +94,100 @@ int main(int argc, char** argv) {
         node.create_writer(node.topic(copo::dds::kFragmentTopic,
                                       TypeSupport(new copo::wire::TrajectoryFragmentPubSubType())),
                            copo::dds::TopicKind::kStream);
+    auto* heartbeat_topic =
+        node.topic(copo::dds::kHeartbeatTopic, TypeSupport(new copo::wire::HeartbeatPubSubType()));
+    node.create_reader(heartbeat_topic, copo::dds::TopicKind::kStatus, &peers);
+    copo::wire::Heartbeat me;
+    me.run_id(run_id);
+    me.role(copo::wire::ACTOR);
+    me.id(actor_id);
+    me.config_digest(digest);
+    copo::learner::HeartbeatPublisher heartbeat(
+        node.create_writer(heartbeat_topic, copo::dds::TopicKind::kStatus), me);
     copo::install_stop_handlers();
-    spdlog::info("actor {} of run {} on domain {}: waiting for the first policy", actor_id, run_id,
-                 domain);
-    uint64_t version = 0;
-    bool have_policy = false;
-    auto last_learner = std::chrono::steady_clock::now();
-    uint64_t sequence = 0;
+    spdlog::info("actor {} of run {} on domain {}: {} scene(s), waiting for the first policy",
+                 actor_id, run_id, o.domain, scenes);
+
+    uint64_t version = 0, sequence = 0;
+    long sent_this_version = 0;
+    bool have_policy = false, synchronous = false, learner_up = false;
+    // Fragments this actor may send under one policy version: one in synchronous mode, else its
+    // share (by the actors alive) of `run_ahead` batches.
+    auto quota = [&]() -> long {
+      if (synchronous) return 1;
+      if (run_ahead <= 0) return 1L << 40;
+      const int actors = std::max(1, peers.alive(copo::wire::ACTOR, std::chrono::seconds(3)));
+      return std::max<long>(1, static_cast<long>(std::ceil(run_ahead * c_batch /
+                                                           (double(fragment_length) * actors))));
+    };
+    long bad_policies = 0, env_steps = 0;
+    auto silent_since = Clock::now();
+    const auto start = Clock::now();
+    const auto silence = std::chrono::milliseconds(static_cast<long>(learner_silence * 1e3));
     while (!copo::stop_requested()) {
-      // Take the newest policy that has arrived.
-      for (auto u = policies.pop(have_policy ? 0ms : 500ms); u; u = policies.pop(0ms)) {
-        copo::learner::apply_policy_update(*u, policy, lcf);
+      // Take the newest policy that has arrived; wait when there is nothing to sample with.
+      const bool waiting = !have_policy || !learner_up || sent_this_version >= quota();
+      for (auto u = policies.pop(waiting ? 200ms : 0ms); u; u = policies.pop(0ms)) {
+        try {
+          if (u->run_id() != run_id || u->config_digest() != digest)
+            throw copo::learner::WireError("policy update of another run or config");
+          copo::learner::apply_policy_update(*u, policy, lcf);
+        } catch (const copo::learner::WireError& e) {
+          if (bad_policies++ < 5)
+            spdlog::warn("actor {}: policy update ignored: {}", actor_id, e.what());
+          continue;
+        }
+        if (u->version() != version) sent_this_version = 0;
         version = u->version();
+        synchronous = u->synchronous();
         have_policy = true;
+        for (auto& col : collectors)
+          if (u->num_agents() > 0 && u->num_agents() != col->num_agents())
+            col->set_num_agents(u->num_agents());
+        heartbeat.set_policy_version(version);
       }
-      if (policies.matched() > 0) last_learner = std::chrono::steady_clock::now();
-      if (std::chrono::steady_clock::now() - last_learner > std::chrono::seconds(learner_timeout)) {
-        spdlog::info("actor {}: no learner for {} s, stopping", actor_id, learner_timeout);
+      if (peers.learner_finished()) {
+        spdlog::info("actor {}: the learner finished the run", actor_id);
         break;
       }
-      if (!have_policy || policies.matched() == 0) continue;
+      const bool up = peers.alive(copo::wire::LEARNER, silence) > 0;
+      if (up != learner_up) {
+        if (up)
+          spdlog::info("actor {}: learner up (policy version {})", actor_id, version);
+        else
+          spdlog::info("actor {}: learner silent, pausing", actor_id);
+        learner_up = up;
+        silent_since = Clock::now();
+      }
+      if (!learner_up) {
+        if (learner_timeout > 0 &&
+            Clock::now() - silent_since > std::chrono::duration<double>(learner_timeout)) {
+          spdlog::info("actor {}: no learner for {} s, stopping", actor_id, learner_timeout);
+          break;
+        }
+        continue;
+      }
+      if (!have_policy || sent_this_version >= quota()) continue;
+      copo::learner::RolloutCollector& col = *collectors[sequence % collectors.size()];
       copo::learner::Batch b;
-      collector.collect(policy, lcf, b);
+      col.collect(policy, lcf, b);
       copo::wire::TrajectoryFragment f = copo::learner::to_fragment(
-          b, {run_id, actor_id, sequence++, version, c.scene.scene, digest});
-      copo::dds::write_with_retry(writer, &f);
+          b, {run_id, actor_id, sequence, version, c.scene.scene, digest});
+      // Blocks while the learner's queue is full (back-pressure), not past a stop or its silence.
+      const bool sent = copo::dds::write_blocking(writer, &f, [&] {
+        return !copo::stop_requested() && peers.alive(copo::wire::LEARNER, silence) > 0 &&
+               !peers.learner_finished();
+      });
+      if (sent) {
+        ++sequence;
+        ++sent_this_version;
+        env_steps += b.env_steps;
+        heartbeat.set_fragments_sent(sequence);
+        heartbeat.set_env_steps_per_s(env_steps /
+                                      std::chrono::duration<double>(Clock::now() - start).count());
+      }
     }
-    spdlog::info("actor {} sent {} fragments", actor_id, sequence);
+    spdlog::info("actor {} sent {} fragments, last policy version {}", actor_id, sequence, version);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_actor: error: %s\n", e.what());
     return 2;

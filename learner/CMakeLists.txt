@@ -1,5 +1,5 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
-add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp copo_trainer.cpp)
+add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp copo_trainer.cpp progress_log.cpp)
 target_include_directories(copo_learner_core PUBLIC ${PROJECT_SOURCE_DIR})
 # OpenMP lets Eigen run the GEMMs on several threads (Eigen::setNbThreads).
 find_package(OpenMP REQUIRED)
@@ -9,8 +9,12 @@ target_link_libraries(copo_learner_core PUBLIC copo_common copo_sim copo_proto E
 add_library(copo_wire STATIC wire_format.cpp)
 target_link_libraries(copo_wire PUBLIC copo_learner_core copo_idl)
 
+# Heartbeats and peer liveness of a distributed run.
+add_library(copo_heartbeat STATIC heartbeat.cpp)
+target_link_libraries(copo_heartbeat PUBLIC copo_wire copo_dds)
+
 add_executable(copo_train copo_train_main.cpp)
 target_link_libraries(copo_train PRIVATE copo_learner_core CLI11::CLI11)
 
 add_executable(copo_learner copo_learner_main.cpp)
-target_link_libraries(copo_learner PRIVATE copo_wire copo_dds CLI11::CLI11)
+target_link_libraries(copo_learner PRIVATE copo_heartbeat CLI11::CLI11)

@@ -1,15 +1,19 @@
 // copo_learner: the distributed learner. Publishes the policy, receives trajectory fragments from
-// the actors over Fast DDS, validates each one (sizes, finite numbers, run id, policy lag) and
-// counts rejects by reason, trains on every env_steps_per_batch env steps and publishes the new
-// policy; writes progress.csv and checkpoints like copo_train.
+// the actors over Fast DDS, validates each one (run id, config digest, policy lag, sizes, finite
+// numbers) and counts rejects by reason, trains on every env_steps_per_batch env steps and
+// publishes the new policy; writes progress.csv and checkpoints like copo_train. With
+// --max-policy-lag 0 it is the synchronous on-policy trainer of the paper: only fragments of the
+// current policy are accepted and they are trained on in actor order, so a run is reproducible
+// from its seed (and equals copo_train when one actor samples the whole batch).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
+#include <tuple>
 
-#include "common/dds/dds_node.h"
+#include "common/dds/dds_flags.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
 #include "common/stop_signal.h"
@@ -17,44 +21,74 @@
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
+#include "learner/heartbeat.h"
+#include "learner/progress_log.h"
 #include "learner/wire_format.h"
+
+namespace {
+
+struct ActorAccount {
+  long trained = 0, rejected = 0;
+};
+
+struct Part {
+  long actor = 0;
+  uint64_t sequence = 0;
+  copo::learner::Batch batch;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace std::chrono_literals;
   CLI::App app{"Distributed learner: trains on fragments from copo_actor processes"};
   std::string config_path, run_dir = "runs/learner", run_id = "run", log_level, resume_path;
-  int domain = 0, max_policy_lag = 4;
+  int max_policy_lag = 4, checkpoint_every = 10;
+  double actor_timeout_s = 3.0;
   long steps = -1;
+  copo::dds::DdsFlags dds;
   app.add_option("--config", config_path, "experiment config (deploy/configs/*.pbtxt)")->required();
-  app.add_option("--run-dir", run_dir, "progress.csv and checkpoint.bin go here");
+  app.add_option("--run-dir", run_dir, "progress.csv, checkpoint.bin and the log go here");
   app.add_option("--run-id", run_id, "DDS partition: actors of the same run id only");
-  app.add_option("--domain", domain, "DDS domain (0..101)")->check(CLI::Range(0, 101));
   app.add_option("--max-policy-lag", max_policy_lag,
-                 "oldest accepted policy version behind the current");
+                 "oldest accepted policy version behind the current; 0 = synchronous")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--steps", steps, "env steps to train for (default: the config's)");
   app.add_option("--resume", resume_path, "checkpoint to continue from");
+  app.add_option("--checkpoint-every", checkpoint_every, "iterations between checkpoints")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--actor-timeout", actor_timeout_s, "seconds without a heartbeat: actor gone")
+      ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "log level");
+  copo::dds::add_dds_flags(app, dds);
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
+    const copo::dds::DdsOptions dds_options = copo::dds::resolve_dds_flags(dds);
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     // The digest is of the config file as the actors read it (before this process's overrides).
     const uint64_t digest = copo::learner::config_digest(c);
     if (steps > 0) c.max_env_steps = steps;
     copo::learner::CopoTrainer trainer(c);
-    if (!resume_path.empty()) trainer.restore(copo::learner::read_checkpoint_file(resume_path));
+    if (!resume_path.empty()) {
+      trainer.restore(copo::learner::read_checkpoint_file(resume_path));
+      spdlog::info("resumed from {} at iteration {}, {} env steps", resume_path,
+                   trainer.iteration(), trainer.env_steps());
+    }
     std::filesystem::create_directories(run_dir);
-    std::ofstream csv(run_dir + "/progress.csv");
-    csv << "iteration,env_steps,agent_steps,agents_ended,success_rate,crash_rate,out_of_road_rate,"
-           "lcf_mean_deg,"
-           "kl,env_steps_per_s,fragments,rejected,elapsed_s\n";
+    copo::learner::ProgressLog progress(run_dir + "/progress.csv", !resume_path.empty());
+    const std::string ckpt_path = run_dir + "/checkpoint.bin";
+    const bool synchronous = max_policy_lag == 0;
+    const auto actor_timeout = std::chrono::milliseconds(static_cast<long>(actor_timeout_s * 1e3));
 
-    copo::dds::DdsOptions o;
-    o.domain = domain;
+    copo::dds::DdsOptions o = dds_options;
     o.partition = run_id;
-    // The listener must outlive the participant (declared first, destroyed last): the transport
+    // Listeners must outlive the participant (declared first, destroyed last): the transport
     // thread may still deliver samples while the node shuts down.
-    copo::dds::QueueReader<copo::wire::TrajectoryFragment> inbox(256);
+    // Back-pressure: a full queue leaves fragments in DDS, whose full history blocks the actors.
+    copo::dds::QueueReader<copo::wire::TrajectoryFragment> inbox(
+        32, copo::dds::Overflow::kBackPressure);
+    copo::learner::PeerMonitor peers(run_id, digest);
     copo::dds::DdsNode node(o);
     using eprosima::fastdds::dds::TypeSupport;
     node.create_reader(node.topic(copo::dds::kFragmentTopic,
@@ -63,90 +97,155 @@ int main(int argc, char** argv) {
     auto* policy_writer = node.create_writer(
         node.topic(copo::dds::kPolicyTopic, TypeSupport(new copo::wire::PolicyUpdatePubSubType())),
         copo::dds::TopicKind::kLatest);
+    auto* heartbeat_topic =
+        node.topic(copo::dds::kHeartbeatTopic, TypeSupport(new copo::wire::HeartbeatPubSubType()));
+    node.create_reader(heartbeat_topic, copo::dds::TopicKind::kStatus, &peers);
+    copo::wire::Heartbeat me;
+    me.run_id(run_id);
+    me.role(copo::wire::LEARNER);
+    me.id(0);
+    me.config_digest(digest);
+    copo::learner::HeartbeatPublisher heartbeat(
+        node.create_writer(heartbeat_topic, copo::dds::TopicKind::kStatus), me);
+
+    auto agents_now = [&] {
+      return c.algorithm == copo::learner::Algorithm::kCl
+                 ? copo::learner::curriculum_agents(c.scene.num_agents, trainer.env_steps(),
+                                                    c.max_env_steps)
+                 : c.scene.num_agents;
+    };
     auto publish = [&] {
+      const int n = agents_now();
+      const int stage = c.algorithm == copo::learner::Algorithm::kCl
+                            ? static_cast<int>(std::lround(4.0 * n / c.scene.num_agents)) - 1
+                            : -1;
       copo::wire::PolicyUpdate u = copo::learner::to_policy_update(
-          trainer.policy(), trainer.lcf(), static_cast<uint64_t>(trainer.iteration()), run_id, -1,
-          trainer.config().scene.num_agents, digest);
+          trainer.policy(), trainer.lcf(), static_cast<uint64_t>(trainer.iteration()), run_id,
+          stage, n, digest);
+      u.synchronous(synchronous);
       copo::dds::write_with_retry(policy_writer, &u);
+      heartbeat.set_policy_version(static_cast<uint64_t>(trainer.iteration()));
     };
     publish();
     copo::install_stop_handlers();
-    spdlog::info("learner {} on domain {}: waiting for fragments ({} env steps per batch)", run_id,
-                 domain, c.env_steps_per_batch);
+    spdlog::info("learner {} on domain {}: waiting for fragments ({} env steps per batch, {})",
+                 run_id, o.domain, c.env_steps_per_batch,
+                 synchronous ? "synchronous"
+                             : "asynchronous, max policy lag " + std::to_string(max_policy_lag));
     std::map<std::string, long> rejected;
-    long fragments = 0;
+    std::map<long, ActorAccount> accounts;
+    long fragments = 0, rejects = 0;
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     auto last_wait_log = start;
+    auto reject = [&](const std::string& reason, long actor) {
+      ++rejected[reason];
+      ++rejects;
+      ++accounts[actor].rejected;
+    };
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
-      copo::learner::Batch acc;
-      while (acc.env_steps < c.env_steps_per_batch && !copo::stop_requested()) {
-        auto f = inbox.pop(500ms);
+      std::vector<Part> parts;
+      long part_steps = 0;
+      double lag_sum = 0;
+      while (part_steps < c.env_steps_per_batch && !copo::stop_requested()) {
+        for (const std::string& line : peers.changes(actor_timeout)) spdlog::info("{}", line);
+        auto f = inbox.pop(200ms);
         if (!f) {
           if (std::chrono::steady_clock::now() - last_wait_log > 10s) {
-            long rejects = 0;
-            for (const auto& [k, v] : rejected) rejects += v;
-            spdlog::info("waiting for fragments ({} actors matched, {} rejected so far{})",
-                         inbox.matched(), rejects,
+            spdlog::info("waiting for fragments ({} actors alive, {} rejected so far{})",
+                         peers.alive(copo::wire::ACTOR, actor_timeout), rejects,
                          rejected.empty() ? "" : ", last reason: " + rejected.rbegin()->first);
             last_wait_log = std::chrono::steady_clock::now();
           }
           continue;
         }
-        std::string reason;
+        const long actor = f->actor_id();
         const long current = trainer.iteration();
-        if (f->run_id() != run_id)
-          reason = "run id";
-        else if (f->config_digest() != digest)
-          reason = "config digest";
-        else if (static_cast<long>(f->policy_version()) > current)
-          reason = "policy version from the future";
-        else if (current - static_cast<long>(f->policy_version()) > max_policy_lag)
-          reason = "stale policy";
-        copo::learner::Batch b;
-        if (reason.empty()) {
-          try {
-            b = copo::learner::from_fragment(*f);
-            if (b.obs_dim != trainer.collector().obs_dim()) reason = "obs_dim";
-          } catch (const copo::learner::WireError& e) {
-            reason = "malformed";
-            if (rejected[reason] < 5) spdlog::warn("rejected: {}", e.what());
-          }
-        }
-        if (!reason.empty()) {
-          ++rejected[reason];
+        const long version = static_cast<long>(f->policy_version());
+        if (f->run_id() != run_id) {
+          reject("run id", actor);
           continue;
         }
-        ++fragments;
-        copo::learner::append_batch(acc, b);
+        if (f->config_digest() != digest) {
+          reject("config digest", actor);
+          continue;
+        }
+        if (version > current) {
+          reject("policy version from the future", actor);
+          continue;
+        }
+        if (current - version > max_policy_lag) {
+          reject("stale policy", actor);
+          continue;
+        }
+        Part p;
+        p.actor = actor;
+        p.sequence = f->sequence_number();
+        try {
+          p.batch = copo::learner::from_fragment(*f);
+        } catch (const copo::learner::WireError& e) {
+          if (rejected["malformed"] < 5) spdlog::warn("rejected: {}", e.what());
+          reject("malformed", actor);
+          continue;
+        }
+        if (p.batch.obs_dim != trainer.collector().obs_dim()) {
+          reject("obs_dim", actor);
+          continue;
+        }
+        part_steps += p.batch.env_steps;
+        lag_sum += current - version;
+        parts.push_back(std::move(p));
       }
-      if (copo::stop_requested()) break;
+      if (copo::stop_requested()) {
+        if (!parts.empty())
+          spdlog::info("{} fragments of an unfinished batch not trained on (stopped)",
+                       parts.size());
+        break;
+      }
+      // Synchronous: a fixed order, so that the batch does not depend on arrival times.
+      if (synchronous)
+        std::sort(parts.begin(), parts.end(), [](const Part& a, const Part& b) {
+          return std::tie(a.actor, a.sequence) < std::tie(b.actor, b.sequence);
+        });
+      copo::learner::Batch acc;
+      for (const Part& p : parts) {
+        copo::learner::append_batch(acc, p.batch);
+        ++accounts[p.actor].trained;
+      }
+      fragments += static_cast<long>(parts.size());
+      const int batch_agents = agents_now();
       const copo::learner::IterationStats s = trainer.train_on(acc);
       publish();
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = (s.env_steps - start_steps) / elapsed;
-      long rejects = 0;
-      for (const auto& [k, v] : rejected) rejects += v;
-      using copo::sim::Termination;
-      const auto& m = s.metrics;
-      csv << s.iteration << ',' << s.env_steps << ',' << s.agent_steps << ',' << m.agents_ended
-          << ',' << m.rate(Termination::kSuccess) << ',' << m.rate(Termination::kCrash) << ','
-          << m.rate(Termination::kOutOfRoad) << ',' << s.lcf_mean_deg << ',' << s.mean_kl << ','
-          << rate << ',' << fragments << ',' << rejects << ',' << elapsed << '\n';
-      csv.flush();
-      std::printf(
-          "iter %4ld | env %8ld/%ld | success %.3f crash %.3f | lcf %5.1f° | %5.0f env steps/s | "
-          "actors %d | fragments %ld, rejected %ld\n",
-          s.iteration, s.env_steps, c.max_env_steps, m.rate(Termination::kSuccess),
-          m.rate(Termination::kCrash), s.lcf_mean_deg, rate, inbox.matched(), fragments, rejects);
+      copo::learner::ProgressExtras x;
+      x.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      x.env_steps_per_s = (s.env_steps - start_steps) / x.elapsed_s;
+      x.max_env_steps = c.max_env_steps;
+      x.num_agents = batch_agents;
+      x.fragments = fragments;
+      x.rejected = rejects;
+      x.actors_alive = peers.alive(copo::wire::ACTOR, actor_timeout);
+      x.policy_lag = parts.empty() ? 0.0 : lag_sum / parts.size();
+      progress.row(s, x);
+      std::printf("%s\n", copo::learner::progress_line(s, x, true).c_str());
       std::fflush(stdout);
-      if (s.iteration % 10 == 0)
-        copo::learner::write_checkpoint_file(run_dir + "/checkpoint.bin", trainer.checkpoint());
+      if (s.iteration % checkpoint_every == 0)
+        copo::learner::write_checkpoint_file(ckpt_path, trainer.checkpoint());
     }
-    copo::learner::write_checkpoint_file(run_dir + "/checkpoint.bin", trainer.checkpoint());
+    copo::learner::write_checkpoint_file(ckpt_path, trainer.checkpoint());
+    spdlog::info("checkpoint written: {} (iteration {}, {} env steps)", ckpt_path,
+                 trainer.iteration(), trainer.env_steps());
+    // Tell the actors the run is over (they exit) rather than letting them think we crashed.
+    heartbeat.finish();
     for (const auto& [k, v] : rejected) spdlog::info("rejected {} fragments: {}", v, k);
-    spdlog::info("learner done at {} env steps", trainer.env_steps());
+    for (const auto& [actor, a] : accounts)
+      spdlog::info("actor {}: {} fragments trained on, {} rejected", actor, a.trained, a.rejected);
+    if (inbox.dropped() > 0)
+      spdlog::warn("{} fragments dropped: the learner's queue was full", inbox.dropped());
+    if (peers.foreign() > 0) spdlog::info("{} heartbeats of other runs ignored", peers.foreign());
+    spdlog::info("policy parameter digest {:016x}",
+                 copo::learner::parameter_digest(trainer.policy()));
+    spdlog::info("learner done at {} env steps{}", trainer.env_steps(),
+                 copo::stop_requested() ? " (stopped by signal)" : "");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_learner: error: %s\n", e.what());
     return 2;

@@ -12,20 +12,7 @@
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
-
-namespace {
-
-std::string clock_text(double seconds) {
-  const long s = static_cast<long>(seconds);
-  char buf[32];
-  if (s >= 3600)
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
-  return buf;
-}
-
-}  // namespace
+#include "learner/progress_log.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Train CoPO or IPO on a scene in one process"};
@@ -93,15 +80,7 @@ int main(int argc, char** argv) {
     scene = c.scene.scene;
     std::filesystem::create_directories(run_dir);
     const std::string csv_path = run_dir + "/progress.csv", ckpt_path = run_dir + "/checkpoint.bin";
-    const bool append = !resume_path.empty() && std::filesystem::exists(csv_path);
-    std::ofstream csv(csv_path, append ? std::ios::app : std::ios::trunc);
-    if (!csv) throw std::runtime_error("cannot write " + csv_path);
-    if (!append)
-      csv << "iteration,env_steps,agent_steps,agents_ended,success_rate,crash_rate,out_of_road_"
-             "rate,"
-             "max_step_rate,episode_reward_mean,lcf_mean_deg,lcf_std_deg,kl,kl_coef,policy_loss,"
-             "value_loss_individual,value_loss_neighbourhood,value_loss_global,lcf_s,samples_per_s,"
-             "env_steps_per_s,sample_s,update_s,elapsed_s\n";
+    copo::learner::ProgressLog progress(csv_path, !resume_path.empty());
     copo::learner::CopoTrainer trainer(c);
     if (!resume_path.empty()) {
       trainer.restore(copo::learner::read_checkpoint_file(resume_path));
@@ -120,38 +99,22 @@ int main(int argc, char** argv) {
         c.env_steps_per_batch, run_dir);
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
-    using copo::sim::Termination;
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
       const copo::learner::IterationStats s = trainer.train_iteration();
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double iter_s = s.sample_seconds + s.update_seconds;
-      const double env_rate = (s.env_steps - start_steps) / elapsed;
-      const double eta = (c.max_env_steps - s.env_steps) / std::max(env_rate, 1e-9);
-      const auto& m = s.metrics;
-      const double reward_mean = m.agents_ended > 0 ? m.reward_sum / m.agents_ended : 0.0;
-      csv << s.iteration << ',' << s.env_steps << ',' << s.agent_steps << ',' << m.agents_ended
-          << ',' << m.rate(Termination::kSuccess) << ',' << m.rate(Termination::kCrash) << ','
-          << m.rate(Termination::kOutOfRoad) << ',' << m.rate(Termination::kMaxStep) << ','
-          << reward_mean << ',' << s.lcf_mean_deg << ',' << s.lcf_std_deg << ',' << s.mean_kl << ','
-          << s.kl_coef << ',' << s.policy_loss << ',' << s.value_loss[0] << ',' << s.value_loss[1]
-          << ',' << s.value_loss[2] << ',' << s.lcf_s << ',' << s.batch_agent_steps / iter_s << ','
-          << env_rate << ',' << s.sample_seconds << ',' << s.update_seconds << ',' << elapsed
-          << '\n';
-      csv.flush();
-      std::printf(
-          "iter %4ld | env %8ld/%ld | success %.3f crash %.3f out %.3f (%ld ended) | reward %7.2f "
-          "| "
-          "lcf %5.1f±%4.1f° | kl %.4f | %6.0f env steps/s | elapsed %s | ETA %s\n",
-          s.iteration, s.env_steps, c.max_env_steps, m.rate(Termination::kSuccess),
-          m.rate(Termination::kCrash), m.rate(Termination::kOutOfRoad), m.agents_ended, reward_mean,
-          s.lcf_mean_deg, s.lcf_std_deg, s.mean_kl, env_rate, clock_text(elapsed).c_str(),
-          clock_text(eta).c_str());
+      copo::learner::ProgressExtras x;
+      x.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      x.env_steps_per_s = (s.env_steps - start_steps) / x.elapsed_s;
+      x.max_env_steps = c.max_env_steps;
+      x.num_agents = trainer.collector().num_agents();
+      progress.row(s, x);
+      std::printf("%s\n", copo::learner::progress_line(s, x, false).c_str());
       std::fflush(stdout);
       if (s.iteration % checkpoint_every == 0) save();
     }
     save();
     if (copo::stop_requested()) spdlog::info("stopped by signal");
+    spdlog::info("policy parameter digest {:016x}",
+                 copo::learner::parameter_digest(trainer.policy()));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_train: error: %s\n", e.what());
     return 2;

@@ -69,6 +69,7 @@ class RolloutCollector {
   void collect(const nn::Mlp<float>& policy, const LcfDistribution& lcf, Batch& out);
   // Replaces the scene's agent count (curriculum); takes effect at the next episode.
   void set_num_agents(int n);
+  int num_agents() const { return config_.scene.num_agents; }
   // Sampling state for checkpoints; restoring it starts a fresh episode with the next seed.
   Rng& rng() { return rng_; }
   uint64_t next_episode_seed() const { return episode_seed_; }

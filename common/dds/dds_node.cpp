@@ -1,7 +1,9 @@
 #include "common/dds/dds_node.h"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -15,6 +17,12 @@ namespace {
 class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
  public:
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    // 2.9.1 logs this when a discovery buffer sent to a port nobody reads is recycled, once per
+    // new peer (eProsima/Fast-DDS#6206); our 64 MB segments are far above any sample.
+    if (entry.message.find("Buffer is being invalidated") != std::string::npos) {
+      spdlog::debug("[fastdds] {}", entry.message);
+      return;
+    }
     const std::string text = std::string("[fastdds ") +
                              (entry.context.category ? entry.context.category : "") + "] " +
                              entry.message;
@@ -36,27 +44,89 @@ void route_fastdds_log_to_spdlog() {
   });
 }
 
+void parse_ipv4_endpoint(const std::string& text, const std::string& what, std::string* ip,
+                         int* port) {
+  const size_t colon = text.find(':');
+  *ip = text.substr(0, colon);
+  *port = 0;
+  int parts = 0;
+  for (size_t i = 0, start = 0; i <= ip->size(); ++i) {
+    if (i < ip->size() && (*ip)[i] != '.') {
+      if ((*ip)[i] < '0' || (*ip)[i] > '9') parts = -100;
+      continue;
+    }
+    const std::string part = ip->substr(start, i - start);
+    if (part.empty() || part.size() > 3 || std::stoi(part) > 255) parts = -100;
+    ++parts;
+    start = i + 1;
+  }
+  if (parts != 4)
+    throw DdsError(what + ": '" + text + "' is not an IPv4 address (a.b.c.d or a.b.c.d:port)");
+  if (colon != std::string::npos) {
+    const std::string p = text.substr(colon + 1);
+    const bool digits =
+        !p.empty() && p.size() <= 5 && p.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits || std::stoi(p) < 1 || std::stoi(p) > 65535)
+      throw DdsError(what + ": port '" + p + "' in '" + text + "' is not in 1..65535");
+    *port = std::stoi(p);
+  }
+}
+
 DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
   if (o.domain < 0 || o.domain > 101)
     throw DdsError("DDS domain " + std::to_string(o.domain) + " outside 0..101");
   if (!o.shared_memory && !o.udp)
     throw DdsError("DDS: at least one transport (shared memory or UDP) is needed");
   route_fastdds_log_to_spdlog();
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;  // built here, not read from the factory defaults
-  pqos.name("copo");
-  pqos.transport().use_builtin_transports = false;
-  if (o.shared_memory) {
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(64 * 1024 * 1024);
-    pqos.transport().user_transports.push_back(shm);
+  if (!o.profile_file.empty()) {
+    if (factory->load_XML_profiles_file(o.profile_file) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("DDS: cannot load the XML profiles in " + o.profile_file);
+    if (factory->get_participant_qos_from_profile(o.profile_name, pqos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("DDS: no participant profile '" + o.profile_name + "' in " + o.profile_file);
+  } else {
+    pqos.name("copo");
+    pqos.transport().use_builtin_transports = false;
+    if (o.shared_memory) {
+      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+      shm->segment_size(64 * 1024 * 1024);
+      pqos.transport().user_transports.push_back(shm);
+    }
+    if (o.udp) {
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      udp->sendBufferSize = 4 * 1024 * 1024;
+      udp->receiveBufferSize = 4 * 1024 * 1024;
+      pqos.transport().user_transports.push_back(udp);
+    }
   }
-  if (o.udp) {
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->sendBufferSize = 4 * 1024 * 1024;
-    udp->receiveBufferSize = 4 * 1024 * 1024;
-    pqos.transport().user_transports.push_back(udp);
+  using eprosima::fastrtps::rtps::IPLocator;
+  using eprosima::fastrtps::rtps::Locator_t;
+  auto& builtin = pqos.wire_protocol().builtin;
+  if (!o.discovery_server.empty()) {
+    std::string ip;
+    int port = 0;
+    parse_ipv4_endpoint(o.discovery_server, "--discovery-server", &ip, &port);
+    eprosima::fastrtps::rtps::RemoteServerAttributes server;
+    eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    Locator_t loc;
+    IPLocator::setIPv4(loc, ip);
+    loc.port = port > 0 ? port : 11811;
+    server.metatrafficUnicastLocatorList.push_back(loc);
+    builtin.discovery_config.discoveryProtocol =
+        eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
   }
-  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(o.domain, pqos);
+  for (const std::string& peer : o.peers) {
+    std::string ip;
+    int port = 0;
+    parse_ipv4_endpoint(peer, "--peers", &ip, &port);
+    Locator_t loc;
+    IPLocator::setIPv4(loc, ip);
+    if (port > 0) loc.port = port;
+    builtin.initialPeersList.push_back(loc);
+  }
+  participant_ = factory->create_participant(o.domain, pqos);
   if (!participant_)
     throw DdsError("DDS: cannot create a participant on domain " + std::to_string(o.domain));
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
@@ -104,10 +174,15 @@ void topic_kind_qos(Qos& q, TopicKind kind, int stream_depth) {
     q.resource_limits().max_instances = 1;
     q.resource_limits().max_samples_per_instance = stream_depth;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  } else {
+  } else if (kind == TopicKind::kLatest) {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
     q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  } else {  // status: a lost heartbeat is replaced by the next one
+    q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 8;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   }
 }
 
@@ -118,6 +193,9 @@ fdds::DataWriter* DdsNode::create_writer(fdds::Topic* t, TopicKind kind) {
   topic_kind_qos(q, kind, options_.stream_depth);
   q.reliable_writer_qos().times.heartbeatPeriod =
       eprosima::fastrtps::Duration_t(0, 50 * 1000 * 1000);
+  // A full stream history blocks write() this long before it returns false (then the caller
+  // decides whether to keep waiting: back-pressure from a busy learner).
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 200 * 1000 * 1000);
   fdds::DataWriter* w = publisher_->create_datawriter(t, q);
   if (!w) throw DdsError("DDS: cannot create a writer on " + t->get_name());
   return w;

@@ -9,6 +9,7 @@
 //    reader gets the newest sample.
 // Readers take every sample on the transport thread and hand it to a queue; nothing is
 // deserialised into training there.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -25,11 +26,14 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace copo::dds {
 
-enum class TopicKind { kStream, kLatest };
+// kStream: trajectory fragments; kLatest: the policy; kStatus: heartbeats (small, frequent,
+// only the recent ones matter).
+enum class TopicKind { kStream, kLatest, kStatus };
 
 struct DdsOptions {
   int domain = 0;         // 0..101 (higher ids land in the ephemeral port range)
@@ -37,7 +41,20 @@ struct DdsOptions {
   int stream_depth = 16;  // KEEP_ALL bound of stream topics
   bool shared_memory = true;
   bool udp = true;
+  // Discovery without multicast (several hosts): a Fast DDS discovery server "IP:PORT" (server
+  // id 0, as `fastdds discovery -i 0` starts it), or static peers "IP" / "IP:PORT" (metatraffic
+  // unicast; without a port the domain's well-known ports of the first participants are tried).
+  std::string discovery_server;
+  std::vector<std::string> peers;
+  // Participant QoS from an XML profile (deploy/dds/copo_profiles.xml) instead of the built-in
+  // settings; the options above still apply on top.
+  std::string profile_file;
+  std::string profile_name = "copo_participant";
 };
+
+// Parses "a.b.c.d[:port]"; throws DdsError naming `what` when malformed.
+void parse_ipv4_endpoint(const std::string& text, const std::string& what, std::string* ip,
+                         int* port);
 
 class DdsError : public std::runtime_error {
  public:
@@ -77,27 +94,35 @@ class DdsNode {
 // when every attempt failed.
 bool write_with_retry(eprosima::fastdds::dds::DataWriter* writer, void* sample, int attempts = 5);
 
+// Repeats write() until it succeeds or `keep_trying()` returns false: back-pressure for stream
+// writers (a full RELIABLE KEEP_ALL history blocks write() up to max_blocking_time, then it
+// returns false), and the 2.9.1 lost-write workaround. Returns whether the sample was written.
+template <typename Pred>
+bool write_blocking(eprosima::fastdds::dds::DataWriter* writer, void* sample, Pred keep_trying) {
+  while (true) {
+    if (writer->write(sample)) return true;
+    if (!keep_trying()) return false;
+  }
+}
+
+// What a QueueReader does when its queue is full.
+enum class Overflow {
+  kDropOldest,    // latest-value topics: only the newest sample matters (counted in dropped())
+  kBackPressure,  // stream topics: samples stay in the DDS reader, whose full history stops
+                  // acknowledging, so writers block; nothing is lost
+};
+
 // A reader that takes every sample into a bounded queue on the transport thread. It must outlive
 // the DdsNode whose reader it listens to (declare it before the node).
 template <typename T>
 class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit QueueReader(size_t capacity) : capacity_(capacity) {}
+  explicit QueueReader(size_t capacity, Overflow overflow = Overflow::kDropOldest)
+      : capacity_(capacity), overflow_(overflow) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-    eprosima::fastdds::dds::SampleInfo info;
-    while (true) {
-      auto sample = std::make_unique<T>();
-      if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) break;
-      if (!info.valid_data) continue;
-      std::lock_guard<std::mutex> lock(mu_);
-      if (queue_.size() >= capacity_) {
-        queue_.pop_front();  // bounded: the oldest sample is dropped and counted
-        ++dropped_;
-      }
-      queue_.push_back(std::move(sample));
-      cv_.notify_one();
-    }
+    reader_ = reader;
+    drain(reader);
   }
   void on_subscription_matched(
       eprosima::fastdds::dds::DataReader*,
@@ -108,10 +133,19 @@ class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
 
   // Waits up to `timeout` for a sample; nullptr on time-out.
   std::unique_ptr<T> pop(std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mu_);
-    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return nullptr;
-    auto s = std::move(queue_.front());
-    queue_.pop_front();
+    std::unique_ptr<T> s;
+    bool refill = false;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return nullptr;
+      s = std::move(queue_.front());
+      queue_.pop_front();
+      refill = backlog_;
+      backlog_ = false;
+    }
+    // Samples left in the DDS reader while the queue was full: take them now (no new
+    // on_data_available comes for them).
+    if (refill && reader_) drain(reader_);
     return s;
   }
   long dropped() const {
@@ -122,12 +156,44 @@ class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
     std::lock_guard<std::mutex> lock(mu_);
     return matched_;
   }
+  size_t size() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return queue_.size();
+  }
 
  private:
+  void drain(eprosima::fastdds::dds::DataReader* reader) {
+    std::lock_guard<std::mutex> taking(take_mu_);  // one taker at a time keeps the order
+    eprosima::fastdds::dds::SampleInfo info;
+    while (true) {
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (overflow_ == Overflow::kBackPressure && queue_.size() >= capacity_) {
+          backlog_ = true;
+          return;
+        }
+      }
+      auto sample = std::make_unique<T>();
+      if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) break;
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mu_);
+      if (queue_.size() >= capacity_) {
+        queue_.pop_front();
+        ++dropped_;
+      }
+      queue_.push_back(std::move(sample));
+      cv_.notify_one();
+    }
+  }
+
   size_t capacity_;
+  Overflow overflow_;
+  std::atomic<eprosima::fastdds::dds::DataReader*> reader_{nullptr};
+  std::mutex take_mu_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::unique_ptr<T>> queue_;
+  bool backlog_ = false;
   long dropped_ = 0;
   int matched_ = 0;
 };

@@ -1,0 +1,89 @@
+#pragma once
+// Liveness of a run's processes. Each process publishes a Heartbeat twice a second from its own
+// thread (HeartbeatPublisher), so a learner deep in an update or an actor in a long fragment
+// still counts as alive. PeerMonitor listens on the transport thread and records when each peer
+// (role, id) was last heard from: "actors alive" is those heard from within a timeout — seconds,
+// where DDS's own participant lease takes 20 s to notice a killed process.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/dds/dds_node.h"
+#include "idl/copo.h"
+
+namespace copo::learner {
+
+class HeartbeatPublisher {
+ public:
+  // `base` fills the fixed fields (run id, role, id, config digest); the publisher keeps
+  // writing until destroyed or finish() is called.
+  HeartbeatPublisher(eprosima::fastdds::dds::DataWriter* writer, const wire::Heartbeat& base,
+                     std::chrono::milliseconds period = std::chrono::milliseconds(500));
+  ~HeartbeatPublisher();
+  HeartbeatPublisher(const HeartbeatPublisher&) = delete;
+  HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
+
+  void set_policy_version(uint64_t v) { version_ = v; }
+  void set_fragments_sent(uint64_t n) { fragments_ = n; }
+  void set_env_steps_per_s(double r) { rate_ = r; }
+  // Stops the thread and sends a last heartbeat with `finished` set several times (the topic is
+  // best-effort), so that actors learn the run is over rather than that the learner is gone.
+  void finish();
+
+ private:
+  void send(bool finished);
+  void loop();
+
+  eprosima::fastdds::dds::DataWriter* writer_;
+  wire::Heartbeat base_;
+  std::chrono::milliseconds period_;
+  std::atomic<uint64_t> version_{0}, fragments_{0};
+  std::atomic<double> rate_{0.0};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+struct PeerStatus {
+  wire::Role role = wire::ACTOR;
+  long id = 0;
+  std::chrono::steady_clock::time_point last_heard;
+  wire::Heartbeat last;
+  bool alive = false;  // as of the last changes() call
+};
+
+// Must outlive the DdsNode whose reader it listens to (declare it before the node).
+class PeerMonitor : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  PeerMonitor(std::string run_id, uint64_t config_digest)
+      : run_id_(std::move(run_id)), digest_(config_digest) {}
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+
+  // Number of peers of `role` heard from within `timeout`.
+  int alive(wire::Role role, std::chrono::milliseconds timeout) const;
+  // True once the learner announced the end of the run.
+  bool learner_finished() const;
+  // Peers that came up or went silent since the last call, as log lines ("actor 3 up", "actor 1
+  // gone: no heartbeat for 3.0 s").
+  std::vector<std::string> changes(std::chrono::milliseconds timeout);
+  // Heartbeats ignored because of a foreign run id, config digest or schema version.
+  long foreign() const;
+  std::vector<PeerStatus> peers() const;
+
+ private:
+  std::string run_id_;
+  uint64_t digest_;
+  mutable std::mutex mu_;
+  std::map<std::pair<int, long>, PeerStatus> peers_;
+  bool learner_finished_ = false;
+  long foreign_ = 0;
+};
+
+}  // namespace copo::learner

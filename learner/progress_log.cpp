@@ -1,0 +1,85 @@
+#include "learner/progress_log.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace copo::learner {
+
+ProgressLog::ProgressLog(const std::string& path, bool append) : path_(path) {
+  const bool resume = append && std::filesystem::exists(path);
+  out_.open(path, resume ? std::ios::app : std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + path);
+  if (!resume)
+    out_ << "iteration,env_steps,agent_steps,agents_ended,success_rate,crash_rate,out_of_road_rate,"
+            "max_step_rate,episode_reward_mean,lcf_mean_deg,lcf_std_deg,kl,kl_coef,policy_loss,"
+            "value_loss_individual,value_loss_neighbourhood,value_loss_global,lcf_s,samples_per_s,"
+            "env_steps_per_s,sample_s,update_s,elapsed_s,num_agents,fragments,rejected,"
+            "actors_alive,policy_lag\n";
+}
+
+void ProgressLog::row(const IterationStats& s, const ProgressExtras& x) {
+  using sim::Termination;
+  const auto& m = s.metrics;
+  const double reward_mean = m.agents_ended > 0 ? m.reward_sum / m.agents_ended : 0.0;
+  const double iter_s = std::max(1e-9, s.sample_seconds + s.update_seconds);
+  out_ << s.iteration << ',' << s.env_steps << ',' << s.agent_steps << ',' << m.agents_ended << ','
+       << m.rate(Termination::kSuccess) << ',' << m.rate(Termination::kCrash) << ','
+       << m.rate(Termination::kOutOfRoad) << ',' << m.rate(Termination::kMaxStep) << ','
+       << reward_mean << ',' << s.lcf_mean_deg << ',' << s.lcf_std_deg << ',' << s.mean_kl << ','
+       << s.kl_coef << ',' << s.policy_loss << ',' << s.value_loss[0] << ',' << s.value_loss[1]
+       << ',' << s.value_loss[2] << ',' << s.lcf_s << ',' << s.batch_agent_steps / iter_s << ','
+       << x.env_steps_per_s << ',' << s.sample_seconds << ',' << s.update_seconds << ','
+       << x.elapsed_s << ',' << x.num_agents << ',' << x.fragments << ',' << x.rejected << ','
+       << x.actors_alive << ',' << x.policy_lag << '\n';
+  out_.flush();
+  if (!out_) throw std::runtime_error("cannot write " + path_);
+}
+
+std::string clock_text(double seconds) {
+  const long s = static_cast<long>(std::max(0.0, seconds));
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  return buf;
+}
+
+std::string progress_line(const IterationStats& s, const ProgressExtras& x, bool distributed) {
+  using sim::Termination;
+  const auto& m = s.metrics;
+  const double reward_mean = m.agents_ended > 0 ? m.reward_sum / m.agents_ended : 0.0;
+  const double eta = (x.max_env_steps - s.env_steps) / std::max(x.env_steps_per_s, 1e-9);
+  char buf[512];
+  int n = std::snprintf(
+      buf, sizeof buf,
+      "iter %4ld | env %8ld/%ld | success %.3f crash %.3f out %.3f (%ld ended) | reward %7.2f | "
+      "lcf %5.1f±%4.1f° | kl %.4f | %6.0f env steps/s",
+      s.iteration, s.env_steps, x.max_env_steps, m.rate(Termination::kSuccess),
+      m.rate(Termination::kCrash), m.rate(Termination::kOutOfRoad), m.agents_ended, reward_mean,
+      s.lcf_mean_deg, s.lcf_std_deg, s.mean_kl, x.env_steps_per_s);
+  if (distributed && n > 0 && n < static_cast<int>(sizeof buf))
+    n += std::snprintf(buf + n, sizeof buf - n,
+                       " | lag %.1f | actors %d | fragments %ld, rejected %ld", x.policy_lag,
+                       x.actors_alive, x.fragments, x.rejected);
+  if (n > 0 && n < static_cast<int>(sizeof buf))
+    std::snprintf(buf + n, sizeof buf - n, " | elapsed %s | ETA %s",
+                  clock_text(x.elapsed_s).c_str(), clock_text(eta).c_str());
+  return buf;
+}
+
+uint64_t parameter_digest(const nn::Mlp<float>& net) {
+  uint64_t h = 1469598103934665603ULL;
+  const auto& p = net.params();
+  const auto* bytes = reinterpret_cast<const unsigned char*>(p.data());
+  for (size_t i = 0; i < static_cast<size_t>(p.size()) * sizeof(float); ++i) {
+    h ^= bytes[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+}  // namespace copo::learner
