@@ -1,55 +1,89 @@
 #!/usr/bin/env bash
 # Local distributed training: one copo_learner and N copo_actor processes on this machine, over
-# Fast DDS on loopback / shared memory, in a partition of their own (the run id). Shows the
-# learner's progress; Ctrl-C stops everything (the learner writes its final checkpoint).
+# Fast DDS on loopback / shared memory, in a partition of their own (the run id). Builds first if
+# needed, shows the learner's progress, and leaves the run directory (config, progress.csv,
+# checkpoint.bin, logs) under runs/. Ctrl-C stops everything; the learner writes its checkpoint.
 # Usage: deploy/train.sh [--scene S] [--algo A] [--actors N] [--steps N] [--config FILE]
-#                        [--run-dir DIR] [--domain D] [--set key=value ...]
+#          [--run-dir DIR] [--resume RUN_DIR] [--sync] [--max-policy-lag K] [--domain D]
+#          [--fragment-length N] [--scenes-per-actor N] [--seed N] [--set key=value ...]
+#   --scene      roundabout | intersection (default) | tollgate | bottleneck | parking_lot
+#   --algo       copo (default) | ipo | copo_fixed_lcf | mfpo | cl | ccppo
+#   --sync       max_policy_lag 0: strictly on-policy, reproducible from the seed
+#   --resume     continue RUN_DIR from its last checkpoint (same config, same run id)
+#   --set        scene override (num_agents=20, ...) or top-level config field (seed=3, ...)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=200
-EXTRA=()
+RESUME="" LAG=4 SCENES=1 EXTRA=()
+need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --scene) SCENE="$2"; shift 2 ;;
-    --algo) ALGO="$2"; shift 2 ;;
-    --actors) ACTORS="$2"; shift 2 ;;
-    --steps) STEPS="$2"; shift 2 ;;
-    --config) CONFIG="$2"; shift 2 ;;
-    --run-dir) RUN_DIR="$2"; shift 2 ;;
-    --domain) DOMAIN="$2"; shift 2 ;;
-    --fragment-length) FRAGMENT="$2"; shift 2 ;;
-    --set) EXTRA+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    --scene) need "$@"; SCENE="$2"; shift 2 ;;
+    --algo) need "$@"; ALGO="$2"; shift 2 ;;
+    --actors) need "$@"; ACTORS="$2"; shift 2 ;;
+    --steps) need "$@"; STEPS="$2"; shift 2 ;;
+    --config) need "$@"; CONFIG="$2"; shift 2 ;;
+    --run-dir) need "$@"; RUN_DIR="$2"; shift 2 ;;
+    --resume) need "$@"; RESUME="$2"; shift 2 ;;
+    --domain) need "$@"; DOMAIN="$2"; shift 2 ;;
+    --fragment-length) need "$@"; FRAGMENT="$2"; shift 2 ;;
+    --scenes-per-actor) need "$@"; SCENES="$2"; shift 2 ;;
+    --sync) LAG=0; shift ;;
+    --max-policy-lag) need "$@"; LAG="$2"; shift 2 ;;
+    --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
+    --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-case "$ACTORS" in ''|*[!0-9]*) echo "train.sh: --actors needs a number, got '$ACTORS'" >&2; exit 2 ;; esac
+for v in "--actors:$ACTORS" "--fragment-length:$FRAGMENT" "--domain:$DOMAIN" "--max-policy-lag:$LAG" \
+         "--scenes-per-actor:$SCENES" ${STEPS:+"--steps:$STEPS"}; do
+  case "${v#*:}" in ''|*[!0-9]*) echo "train.sh: ${v%%:*} needs a whole number, got '${v#*:}'" >&2; exit 2 ;; esac
+done
+[ "$ACTORS" -ge 1 ] || { echo "train.sh: --actors must be at least 1" >&2; exit 2; }
 [ -x "$BUILD/learner/copo_learner" ] && [ -x "$BUILD/actor/copo_actor" ] || bash "$ROOT/deploy/build.sh"
-CONFIG="${CONFIG:-$ROOT/deploy/configs/${SCENE}_${ALGO}.pbtxt}"
-[ -f "$CONFIG" ] || { echo "train.sh: no config $CONFIG (scene '$SCENE', algorithm '$ALGO')" >&2; exit 2; }
-RUN_ID="run-$(date +%Y%m%d-%H%M%S)-$$"
-RUN_DIR="${RUN_DIR:-$ROOT/runs/$RUN_ID}"
-mkdir -p "$RUN_DIR"
-# Scene overrides go into a derived config so that learner and actors agree on them.
-if [ ${#EXTRA[@]} -gt 0 ]; then
-  DERIVED="$RUN_DIR/config.pbtxt"
-  python3 - "$CONFIG" "$DERIVED" "${EXTRA[@]}" <<'PY'
+
+LEARNER_ARGS=()
+if [ -n "$RESUME" ]; then
+  # Resume: the run directory holds its config, its run id and its last checkpoint.
+  RUN_DIR="$(cd "$RESUME" 2>/dev/null && pwd)" || { echo "train.sh: no run directory $RESUME" >&2; exit 2; }
+  for f in config.pbtxt checkpoint.bin run_id; do
+    [ -f "$RUN_DIR/$f" ] || { echo "train.sh: $RUN_DIR/$f is missing: not a run directory of train.sh" >&2; exit 2; }
+  done
+  [ -z "$CONFIG" ] && [ ${#EXTRA[@]} -eq 0 ] || { echo "train.sh: --resume takes the run's own config; drop --config / --set" >&2; exit 2; }
+  CONFIG="$RUN_DIR/config.pbtxt"
+  RUN_ID="$(cat "$RUN_DIR/run_id")"
+  LEARNER_ARGS+=(--resume "$RUN_DIR/checkpoint.bin")
+else
+  CONFIG="${CONFIG:-$ROOT/deploy/configs/${SCENE}_${ALGO}.pbtxt}"
+  [ -f "$CONFIG" ] || { echo "train.sh: no config $CONFIG (scene '$SCENE', algorithm '$ALGO')" >&2; exit 2; }
+  RUN_ID="run-$(date +%Y%m%d-%H%M%S)-$$"
+  RUN_DIR="${RUN_DIR:-$ROOT/runs/$RUN_ID}"
+  mkdir -p "$RUN_DIR"
+  echo "$RUN_ID" > "$RUN_DIR/run_id"
+  # The run's config (with the overrides) is kept in the run directory: learner and actors read
+  # the same file (they compare its digest), and --resume reads it again.
+  python3 - "$CONFIG" "$RUN_DIR/config.pbtxt" "${EXTRA[@]}" <<'PY'
 import re, sys
 src, dst, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
 text = open(src).read()
+scene_keys = {"num_agents", "horizon", "max_agent_steps", "delay_done", "idm_fraction", "respawn"}
 for kv in sets:
+    if "=" not in kv:
+        sys.exit("train.sh: --set needs key=value, got '%s'" % kv)
     k, v = kv.split("=", 1)
-    if k == "num_agents":
-        text = re.sub(r"scene \{([^}]*)\}", lambda m: "scene {" + re.sub(r"\s*num_agents:\s*\d+", "", m.group(1)) + " num_agents: " + v + " }", text)
+    if k in scene_keys:
+        text = re.sub(r"scene \{([^}]*)\}", lambda m: "scene {" + re.sub(r"\s*" + k + r":\s*[^\s}]+", "", m.group(1)) + " " + k + ": " + v + " }", text)
     else:
-        text += "\n" + k + ": " + v + "\n"
+        text = re.sub(r"(?m)^\s*" + re.escape(k) + r":.*$", "", text) + "\n" + k + ": " + v + "\n"
 open(dst, "w").write(text)
 PY
-  CONFIG="$DERIVED"
+  CONFIG="$RUN_DIR/config.pbtxt"
 fi
-LEARNER_ARGS=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN")
+LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
+
 PIDS=()
 cleanup() {
   for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
@@ -57,12 +91,19 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-"$BUILD/learner/copo_learner" "${LEARNER_ARGS[@]}" 2>&1 | tee "$RUN_DIR/learner.log" &
+echo "run $RUN_ID: $ACTORS actor(s), logs in $RUN_DIR" >&2
+"$BUILD/learner/copo_learner" "${LEARNER_ARGS[@]}" > >(tee -a "$RUN_DIR/learner.log") 2>&1 &
 LEARNER=$!
+PIDS+=("$LEARNER")
 for ((k = 0; k < ACTORS; k++)); do
   "$BUILD/actor/copo_actor" --config "$CONFIG" --actor-id "$k" --run-id "$RUN_ID" --domain "$DOMAIN" \
-    --fragment-length "$FRAGMENT" --learner-timeout 10 > "$RUN_DIR/actor$k.log" 2>&1 &
+    --fragment-length "$FRAGMENT" --scenes "$SCENES" --learner-timeout 60 >> "$RUN_DIR/actor$k.log" 2>&1 &
   PIDS+=($!)
 done
-wait "$LEARNER"
+status=0
+wait "$LEARNER" || status=$?
+# The actors exit on the learner's end-of-run heartbeat; wait for them before reporting.
+for p in "${PIDS[@]:1}"; do wait "$p" 2>/dev/null || true; done
+PIDS=()
 echo "run directory: $RUN_DIR (progress.csv, checkpoint.bin, logs)" >&2
+exit "$status"

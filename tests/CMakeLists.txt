@@ -51,5 +51,8 @@ target_link_libraries(copo_learning_tests PRIVATE copo_learner_core GTest::gtest
 add_test(NAME learning COMMAND copo_learning_tests)
 set_tests_properties(learning PROPERTIES LABELS long TIMEOUT 1800)
 
-add_test(NAME train_loopback COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_loopback_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(train_loopback PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+# Distributed runs: separate learner and actor processes on private DDS domains, one at a time.
+foreach(t train_loopback sync_reproduce train_script)
+  add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(${t} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()

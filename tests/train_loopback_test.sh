@@ -1,28 +1,40 @@
 #!/usr/bin/env bash
-# Distributed training on loopback, end to end and bounded in time: deploy/train.sh starts a
-# learner and two actors; the learner trains 2 iterations on their fragments, writes progress
-# and a checkpoint, and the actors stop when it is gone.
-set -euo pipefail
-ROOT="$1"
-BUILD="$2"
+# One learner and two actors as separate processes on a private domain: the learner trains at
+# least 3 iterations on fragments of both actors; policy versions advance on both; progress.csv
+# and a checkpoint are written; SIGTERM stops every process with exit code 0 and nothing of
+# theirs stays in /dev/shm.
+set -uo pipefail
+ROOT="$1" BUILD="$2"
+source "$ROOT/tests/dist_test_lib.sh"
 TMP="$(mktemp -d)"
-trap 'rm -rf "$TMP"' EXIT
-cat > "$TMP/small.pbtxt" <<'CFG'
-scene { name: "intersection" num_agents: 6 }
-algorithm: "copo"
-env_steps_per_batch: 200
-hidden: 32
-max_env_steps: 1000
-CFG
-shm_before=$(ls /dev/shm 2>/dev/null | grep -c fastrtps || true)
-COPO_BUILD_DIR="$BUILD" timeout 120 bash "$ROOT/deploy/train.sh" --config "$TMP/small.pbtxt" --actors 2 --steps 400 \
-  --fragment-length 50 --run-dir "$TMP/run" --domain $((80 + $$ % 20)) > "$TMP/out.log" 2>&1 || {
-  cat "$TMP/out.log"; echo "FAIL: train.sh failed"; exit 1; }
-rows=$(($(wc -l < "$TMP/run/progress.csv") - 1))
-[ "$rows" -eq 2 ] || { cat "$TMP/out.log"; echo "FAIL: $rows progress rows, expected 2"; exit 1; }
-[ -s "$TMP/run/checkpoint.bin" ] || { echo "FAIL: no checkpoint"; exit 1; }
-grep -q "rejected 0" "$TMP/out.log" || { cat "$TMP/out.log"; echo "FAIL: fragments rejected"; exit 1; }
-grep -q "sent" "$TMP/run/actor0.log" || { cat "$TMP/run/actor0.log"; echo "FAIL: actor 0 did not stop cleanly"; exit 1; }
-shm_after=$(ls /dev/shm 2>/dev/null | grep -c fastrtps || true)
-[ "$shm_after" -le "$shm_before" ] || { ls /dev/shm; echo "FAIL: Fast DDS files left in /dev/shm"; exit 1; }
-echo "loopback training test passed"
+PIDS=()
+trap 'kill -KILL "${PIDS[@]}" 2>/dev/null; rm -rf "$TMP"' EXIT
+small_config "$TMP/small.pbtxt"
+DOMAIN=$((60 + $$ % 20)) RUN="loop-$$"
+shm_before=$(shm_count)
+"$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/run" --run-id "$RUN" \
+  --domain "$DOMAIN" > "$TMP/learner.log" 2>&1 &
+LEARNER=$!
+PIDS+=("$LEARNER")
+for k in 0 1; do
+  "$BUILD/actor/copo_actor" --config "$TMP/small.pbtxt" --actor-id $k --run-id "$RUN" --domain "$DOMAIN" \
+    --fragment-length 50 > "$TMP/actor$k.log" 2>&1 &
+  PIDS+=($!)
+done
+fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -20 "$f"; done; exit 1; }
+wait_for 120 "3 iterations in progress.csv" rows_at_least "$TMP/run/progress.csv" 3 || fail "no progress"
+kill -TERM "${PIDS[@]}"
+codes=()
+for p in "${PIDS[@]}"; do wait "$p"; codes+=($?); done
+PIDS=()
+[ "${codes[*]}" = "0 0 0" ] || fail "exit codes on SIGTERM (learner, actor 0, actor 1): ${codes[*]}"
+[ -s "$TMP/run/checkpoint.bin" ] || fail "no checkpoint"
+for k in 0 1; do
+  n=$(sed -n "s/.*actor $k: \([0-9]*\) fragments trained on.*/\1/p" "$TMP/learner.log")
+  [ "${n:-0}" -gt 0 ] || fail "no fragment of actor $k was trained on"
+  v=$(sed -n 's/.*last policy version \([0-9]*\).*/\1/p' "$TMP/actor$k.log")
+  [ "${v:-0}" -ge 2 ] || fail "actor $k ended at policy version '${v}', expected >= 2"
+done
+grep -q "rejected [1-9]" "$TMP/learner.log" && fail "fragments rejected in a clean run"
+[ "$(shm_count)" -le "$shm_before" ] || { ls -la /dev/shm; fail "Fast DDS files left in /dev/shm"; }
+echo "loopback training test passed: $(tail -1 "$TMP/run/progress.csv" | cut -d, -f1) iterations"

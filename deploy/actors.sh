@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# N simulator actors on this machine for a run whose learner may be elsewhere. Actor ids must be
+# unique across hosts: give each host its own --first-id. They wait for the learner, pause while
+# it is silent, and exit when it ends the run; Ctrl-C stops them.
+# Usage: deploy/actors.sh --config FILE --run-id ID [--count N] [--first-id K] [--log-dir DIR]
+#          (--discovery-server IP:PORT | --peers IP,IP...) [other copo_actor flags]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+CONFIG="" RUN_ID="" COUNT=2 FIRST=0 LOG_DIR="" ARGS=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --config) CONFIG="${2:?--config needs a file}"; shift 2 ;;
+    --run-id) RUN_ID="${2:?--run-id needs a value}"; shift 2 ;;
+    --count) COUNT="${2:?--count needs a number}"; shift 2 ;;
+    --first-id) FIRST="${2:?--first-id needs a number}"; shift 2 ;;
+    --log-dir) LOG_DIR="${2:?--log-dir needs a directory}"; shift 2 ;;
+    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    *) ARGS+=("$1"); shift ;;
+  esac
+done
+[ -n "$CONFIG" ] && [ -f "$CONFIG" ] || { echo "actors.sh: --config FILE is required (got '$CONFIG')" >&2; exit 2; }
+[ -n "$RUN_ID" ] || { echo "actors.sh: --run-id is required (the learner's)" >&2; exit 2; }
+for v in "--count:$COUNT" "--first-id:$FIRST"; do
+  case "${v#*:}" in ''|*[!0-9]*) echo "actors.sh: ${v%%:*} needs a whole number, got '${v#*:}'" >&2; exit 2 ;; esac
+done
+[ -x "$BUILD/actor/copo_actor" ] || bash "$ROOT/deploy/build.sh"
+LOG_DIR="${LOG_DIR:-$ROOT/runs/$RUN_ID}"
+mkdir -p "$LOG_DIR"
+PIDS=()
+trap 'for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done' INT TERM
+for ((k = FIRST; k < FIRST + COUNT; k++)); do
+  "$BUILD/actor/copo_actor" --config "$CONFIG" --run-id "$RUN_ID" --actor-id "$k" "${ARGS[@]}" \
+    >> "$LOG_DIR/actor$k.log" 2>&1 &
+  PIDS+=($!)
+done
+echo "actors $FIRST..$((FIRST + COUNT - 1)) of run $RUN_ID started; logs in $LOG_DIR" >&2
+status=0
+for p in "${PIDS[@]}"; do wait "$p" || status=$?; done
+exit "$status"

@@ -1,0 +1,32 @@
+# Helpers of the distributed integration tests (sourced). Waiting is by polling a condition
+# with a deadline, never by a fixed sleep.
+
+# wait_for SECONDS DESCRIPTION COMMAND...: polls COMMAND every 0.1 s until it succeeds.
+wait_for() {
+  local limit="$1" what="$2"
+  shift 2
+  local deadline=$((SECONDS + limit))
+  until "$@"; do
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      echo "FAIL: timed out after ${limit} s waiting for: $what"
+      return 1
+    fi
+    sleep 0.1
+  done
+}
+
+# rows_at_least FILE N: FILE has a header and at least N data rows.
+rows_at_least() { [ -f "$1" ] && [ $(($(wc -l < "$1") - 1)) -ge "$2" ]; }
+
+# Fast DDS files in /dev/shm (participants that were not deleted leave some).
+shm_count() { ls /dev/shm 2>/dev/null | grep -c fastrtps || true; }
+
+small_config() {
+  cat > "$1" <<'CFG'
+scene { name: "intersection" num_agents: 6 }
+algorithm: "copo"
+env_steps_per_batch: 200
+hidden: 32
+max_env_steps: 100000
+CFG
+}
