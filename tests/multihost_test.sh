@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Several hosts without multicast: the learner, a Fast DDS discovery server and two actors live
+# in four network namespaces ("hosts") on three subnets joined by a router namespace, UDP only
+# (shared memory would bypass the network). Multicast is not routed, so discovery can only go
+# through the server. The run must train 3 iterations on fragments of both actors. Skipped (exit
+# 77) when namespaces cannot be created here, never passed.
+set -uo pipefail
+ROOT="$1" BUILD="$2"
+source "$ROOT/tests/dist_test_lib.sh"
+TAG="c$$"
+NS_R="${TAG}r" NS_L="${TAG}l" NS_A="${TAG}a" NS_B="${TAG}b"
+TMP="$(mktemp -d)"
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  [ -n "${DISCOVERY:-}" ] && kill -INT -- "-$DISCOVERY" 2>/dev/null
+  wait 2>/dev/null
+  for ns in "$NS_R" "$NS_L" "$NS_A" "$NS_B"; do ip netns del "$ns" 2>/dev/null; done
+  rm -rf "$TMP"
+}
+trap cleanup EXIT
+if ! command -v ip > /dev/null || ! ip netns add "$NS_R" 2> "$TMP/netns.err"; then
+  echo "SKIPPED: cannot create network namespaces here ($(cat "$TMP/netns.err" 2>/dev/null))"
+  exit 77
+fi
+command -v fastdds > /dev/null || { echo "FAIL: fastdds (fastdds-tools) not installed"; exit 1; }
+fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -20 "$f"; done; exit 1; }
+# Subnet 10.231.N.0/24 per leaf: router .1, leaf .2.
+n=0
+for ns in "$NS_L" "$NS_A" "$NS_B"; do
+  n=$((n + 1))
+  ip netns add "$ns" || fail "ip netns add $ns"
+  ip link add "${TAG}h$n" type veth peer name "${TAG}g$n" || fail "veth $n"
+  ip link set "${TAG}h$n" netns "$ns"
+  ip link set "${TAG}g$n" netns "$NS_R"
+  ip -n "$ns" addr add "10.231.$n.2/24" dev "${TAG}h$n"
+  ip -n "$ns" link set "${TAG}h$n" up
+  ip -n "$ns" link set lo up
+  ip -n "$ns" route add default via "10.231.$n.1"
+  ip -n "$NS_R" addr add "10.231.$n.1/24" dev "${TAG}g$n"
+  ip -n "$NS_R" link set "${TAG}g$n" up
+done
+ip -n "$NS_R" link set lo up
+ip netns exec "$NS_R" sysctl -qw net.ipv4.ip_forward=1 || fail "ip_forward in the router"
+ip -n "$NS_A" route get 10.231.1.2 | grep -q "via 10.231.2.1" || fail "no route from an actor host to the learner host through the router"
+
+small_config "$TMP/small.pbtxt"
+SERVER=10.231.1.2:11811 RUN="mh-$$"
+# The server runs as a wrapper plus a child: its own process group, stopped with SIGINT.
+setsid ip netns exec "$NS_L" fastdds discovery -i 0 -l 10.231.1.2 -p 11811 > "$TMP/discovery.log" 2>&1 &
+DISCOVERY=$!
+ip netns exec "$NS_L" "$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/run" \
+  --run-id "$RUN" --transport udp --discovery-server "$SERVER" --steps 600 > "$TMP/learner.log" 2>&1 &
+LEARNER=$!
+PIDS+=("$LEARNER")
+k=0
+for ns in "$NS_A" "$NS_B"; do
+  ip netns exec "$ns" "$BUILD/actor/copo_actor" --config "$TMP/small.pbtxt" --actor-id $k --run-id "$RUN" \
+    --transport udp --discovery-server "$SERVER" --fragment-length 50 --learner-timeout 60 > "$TMP/actor$k.log" 2>&1 &
+  PIDS+=($!)
+  k=$((k + 1))
+done
+timeout 150 tail --pid="$LEARNER" -f /dev/null || fail "the run did not finish in 150 s"
+wait "$LEARNER" || fail "learner failed"
+rows_at_least "$TMP/run/progress.csv" 3 || fail "fewer than 3 iterations"
+for k in 0 1; do
+  n=$(sed -n "s/.*actor $k: \([0-9]*\) fragments trained on.*/\1/p" "$TMP/learner.log")
+  [ "${n:-0}" -gt 0 ] || fail "no fragment of actor $k (in its own namespace) was trained on"
+done
+echo "multi-host test passed: learner, discovery server and 2 actors in separate namespaces behind a router"
