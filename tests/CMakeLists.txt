@@ -59,3 +59,6 @@ endforeach()
 # Needs root for network namespaces; reports SKIPPED (exit 77) otherwise.
 add_test(NAME multihost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(multihost PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# The transport benchmark runs (tiny sizes): it measures, this only checks that it works.
+add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/copo_transport_bench --json --senders 2 --fragments 4 --repeats 1 --rounds 5 --agents 10 --fragment-length 50)
+set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")
