@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   using Clock = std::chrono::steady_clock;
   CLI::App app{"Simulator actor: samples fragments for copo_learner"};
   std::string config_path, run_id = "run", log_level;
-  int actor_id = 0, fragment_length = 200, scenes = 1;
+  int actor_id = 0, fragment_length = 0, scenes = 1;
   double run_ahead = 2.0;
   double learner_timeout = 0, learner_silence = 3.0;
   copo::dds::DdsFlags dds;
@@ -46,8 +46,10 @@ int main(int argc, char** argv) {
   app.add_option("--actor-id", actor_id, "this actor's id (also selects its seeds)")
       ->check(CLI::Range(0, 1 << 20));
   app.add_option("--run-id", run_id, "DDS partition of the run");
-  app.add_option("--fragment-length", fragment_length, "env steps per fragment")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--fragment-length", fragment_length,
+                 "env steps per fragment (default: the divisor of the batch nearest to 200, so "
+                 "that fragments fill train batches exactly)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--scenes", scenes, "scenes stepped by this actor, in turn")
       ->check(CLI::Range(1, 64));
   app.add_option("--learner-timeout", learner_timeout,
@@ -57,9 +59,9 @@ int main(int argc, char** argv) {
                  "seconds without a learner heartbeat before pausing")
       ->check(CLI::PositiveNumber);
   app.add_option("--run-ahead", run_ahead,
-                 "asynchronous mode: batches (this actor's share) sampled per policy version "
-                 "before waiting for the next one; bounds staleness and leaves the CPU to the "
-                 "learner (0: no bound)")
+                 "asynchronous mode: how many batches (this actor's share of them) it may be "
+                 "ahead of the learner; bounds staleness and leaves the CPU to the learner "
+                 "(0: no bound)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "log level");
   copo::dds::add_dds_flags(app, dds);
@@ -71,6 +73,12 @@ int main(int argc, char** argv) {
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     const uint64_t digest = copo::learner::config_digest(c);  // as the learner computes it
     const long c_batch = c.env_steps_per_batch;
+    if (fragment_length == 0) {
+      fragment_length = 1;
+      for (long d = 1; d <= c_batch; ++d)
+        if (c_batch % d == 0 && std::abs(d - 200) < std::abs(fragment_length - 200))
+          fragment_length = static_cast<int>(d);
+    }
     c.env_steps_per_batch = fragment_length;
     std::vector<std::unique_ptr<copo::learner::RolloutCollector>> collectors;
     for (int k = 0; k < scenes; ++k) {
@@ -109,24 +117,37 @@ int main(int argc, char** argv) {
                  actor_id, run_id, o.domain, scenes);
 
     uint64_t version = 0, sequence = 0;
-    long sent_this_version = 0;
-    bool have_policy = false, synchronous = false, learner_up = false;
-    // Fragments this actor may send under one policy version: one in synchronous mode, else its
-    // share (by the actors alive) of `run_ahead` batches.
-    auto quota = [&]() -> long {
-      if (synchronous) return 1;
-      if (run_ahead <= 0) return 1L << 40;
+    bool have_policy = false, learner_up = false;
+    // Sending credit, in fragments. Each new policy version means the learner consumed a batch:
+    // it grants this actor its share of one (by the actors alive), capped at `run_ahead` shares,
+    // and nothing while the learner reports a backlog of `run_ahead` batches or more. So
+    // production follows consumption and the policy lag stays bounded; fast actors idle (and
+    // leave the CPU to the learner), slow ones keep sampling. Synchronous: one per version.
+    double credit = 0;
+    const double batch_fragments = double(c_batch) / fragment_length;
+    auto share = [&] {
       const int actors = std::max(1, peers.alive(copo::wire::ACTOR, std::chrono::seconds(3)));
-      return std::max<long>(1, static_cast<long>(std::ceil(run_ahead * c_batch /
-                                                           (double(fragment_length) * actors))));
+      return batch_fragments / actors;
     };
+    auto on_new_version = [&](const copo::wire::PolicyUpdate& u, bool first) {
+      if (u.synchronous()) {
+        credit = 1;
+      } else if (run_ahead <= 0) {
+        credit = 1e18;
+      } else if (first || u.version() < version) {
+        credit = share();
+      } else if (u.queued_fragments() < run_ahead * batch_fragments) {
+        credit = std::min(run_ahead * share(), credit + double(u.version() - version) * share());
+      }
+    };
+    auto may_send = [&] { return credit > 1e-9; };
     long bad_policies = 0, env_steps = 0;
     auto silent_since = Clock::now();
     const auto start = Clock::now();
     const auto silence = std::chrono::milliseconds(static_cast<long>(learner_silence * 1e3));
     while (!copo::stop_requested()) {
       // Take the newest policy that has arrived; wait when there is nothing to sample with.
-      const bool waiting = !have_policy || !learner_up || sent_this_version >= quota();
+      const bool waiting = !have_policy || !learner_up || !may_send();
       for (auto u = policies.pop(waiting ? 200ms : 0ms); u; u = policies.pop(0ms)) {
         try {
           if (u->run_id() != run_id || u->config_digest() != digest)
@@ -137,9 +158,13 @@ int main(int argc, char** argv) {
             spdlog::warn("actor {}: policy update ignored: {}", actor_id, e.what());
           continue;
         }
-        if (u->version() != version) sent_this_version = 0;
+        if (!have_policy || u->version() != version) on_new_version(*u, !have_policy);
+        // Synchronous: the learner says how many env steps each actor samples per version.
+        const int steps_now = u->synchronous() && u->sync_steps() > 0
+                                  ? static_cast<int>(u->sync_steps())
+                                  : fragment_length;
+        for (auto& col : collectors) col->set_steps_per_collect(steps_now);
         version = u->version();
-        synchronous = u->synchronous();
         have_policy = true;
         for (auto& col : collectors)
           if (u->num_agents() > 0 && u->num_agents() != col->num_agents())
@@ -167,7 +192,7 @@ int main(int argc, char** argv) {
         }
         continue;
       }
-      if (!have_policy || sent_this_version >= quota()) continue;
+      if (!have_policy || !may_send()) continue;
       copo::learner::RolloutCollector& col = *collectors[sequence % collectors.size()];
       copo::learner::Batch b;
       col.collect(policy, lcf, b);
@@ -180,7 +205,7 @@ int main(int argc, char** argv) {
       });
       if (sent) {
         ++sequence;
-        ++sent_this_version;
+        credit -= 1;
         env_steps += b.env_steps;
         heartbeat.set_fragments_sent(sequence);
         heartbeat.set_env_steps_per_s(env_steps /

@@ -14,7 +14,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
-SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=200
+SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
 RESUME="" LAG=4 SCENES=1 EXTRA=()
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -82,6 +82,7 @@ PY
   CONFIG="$RUN_DIR/config.pbtxt"
 fi
 LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG")
+[ "$LAG" -eq 0 ] && LEARNER_ARGS+=(--sync-actors "$ACTORS")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
 
 PIDS=()

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   using namespace std::chrono_literals;
   CLI::App app{"Distributed learner: trains on fragments from copo_actor processes"};
   std::string config_path, run_dir = "runs/learner", run_id = "run", log_level, resume_path;
-  int max_policy_lag = 4, checkpoint_every = 10;
+  int max_policy_lag = 4, checkpoint_every = 10, sync_actors = 1;
   double actor_timeout_s = 3.0;
   long steps = -1;
   copo::dds::DdsFlags dds;
@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-policy-lag", max_policy_lag,
                  "oldest accepted policy version behind the current; 0 = synchronous")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--sync-actors", sync_actors,
+                 "synchronous mode: actors 0..N-1 each sample batch / N env steps per version")
+      ->check(CLI::Range(1, 1024));
   app.add_option("--steps", steps, "env steps to train for (default: the config's)");
   app.add_option("--resume", resume_path, "checkpoint to continue from");
   app.add_option("--checkpoint-every", checkpoint_every, "iterations between checkpoints")
@@ -79,6 +82,10 @@ int main(int argc, char** argv) {
     copo::learner::ProgressLog progress(run_dir + "/progress.csv", !resume_path.empty());
     const std::string ckpt_path = run_dir + "/checkpoint.bin";
     const bool synchronous = max_policy_lag == 0;
+    if (synchronous && c.env_steps_per_batch % sync_actors != 0)
+      throw std::runtime_error("--sync-actors " + std::to_string(sync_actors) +
+                               " does not divide env_steps_per_batch " +
+                               std::to_string(c.env_steps_per_batch) + " of " + config_path);
     const auto actor_timeout = std::chrono::milliseconds(static_cast<long>(actor_timeout_s * 1e3));
 
     copo::dds::DdsOptions o = dds_options;
@@ -123,6 +130,8 @@ int main(int argc, char** argv) {
           trainer.policy(), trainer.lcf(), static_cast<uint64_t>(trainer.iteration()), run_id,
           stage, n, digest);
       u.synchronous(synchronous);
+      u.queued_fragments(static_cast<uint32_t>(inbox.size()));
+      u.sync_steps(synchronous ? c.env_steps_per_batch / sync_actors : 0);
       copo::dds::write_with_retry(policy_writer, &u);
       heartbeat.set_policy_version(static_cast<uint64_t>(trainer.iteration()));
     };
@@ -176,6 +185,16 @@ int main(int argc, char** argv) {
         }
         if (current - version > max_policy_lag) {
           reject("stale policy", actor);
+          continue;
+        }
+        // Synchronous: exactly one fragment from each of actors 0..N-1 makes the batch.
+        if (synchronous && (actor < 0 || actor >= sync_actors)) {
+          reject("actor outside the synchronous set", actor);
+          continue;
+        }
+        if (synchronous && std::any_of(parts.begin(), parts.end(),
+                                       [&](const Part& p) { return p.actor == actor; })) {
+          reject("second fragment of an actor in a synchronous batch", actor);
           continue;
         }
         Part p;

@@ -70,6 +70,8 @@ class RolloutCollector {
   // Replaces the scene's agent count (curriculum); takes effect at the next episode.
   void set_num_agents(int n);
   int num_agents() const { return config_.scene.num_agents; }
+  // Env steps of each collect() (the actors' fragment length).
+  void set_steps_per_collect(int n) { config_.env_steps_per_batch = n; }
   // Sampling state for checkpoints; restoring it starts a fresh episode with the next seed.
   Rng& rng() { return rng_; }
   uint64_t next_episode_seed() const { return episode_seed_; }

@@ -14,7 +14,7 @@ fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -15 "$f";
 run() {
   local name="$1" actors="$2" frag="$3" domain=$((40 + ($$ + RANDOM) % 20)) pids=()
   "$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/$name" --run-id "$name-$$" \
-    --domain "$domain" --max-policy-lag 0 --steps 600 > "$TMP/$name.log" 2>&1 &
+    --domain "$domain" --max-policy-lag 0 --sync-actors "$actors" --steps 600 > "$TMP/$name.log" 2>&1 &
   local learner=$!
   for ((k = 0; k < actors; k++)); do
     "$BUILD/actor/copo_actor" --config "$TMP/small.pbtxt" --actor-id $k --run-id "$name-$$" \
