@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job until the distributed runtime exists: builds, renders the Roundabout after 200
+# A tour: builds, renders the Roundabout after 200
 # steps of the rule-based driver (a top-down frame and a trajectory plot of steps 150-200),
 # benchmarks the Roundabout simulator (JSON on stdout), and trains CoPO on a small Intersection
 # for 10 k env steps with a learner and two actors on loopback (deploy/train.sh).

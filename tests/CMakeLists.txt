@@ -39,7 +39,8 @@ target_link_libraries(copo_wire_tests PRIVATE copo_wire GTest::gtest_main)
 gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(copo_dds_tests dds_loopback_test.cpp)
-target_link_libraries(copo_dds_tests PRIVATE copo_dds copo_wire GTest::gtest_main)
+target_link_libraries(copo_dds_tests PRIVATE copo_heartbeat GTest::gtest_main)
+target_compile_definitions(copo_dds_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # DDS tests run one at a time: concurrent participants on one machine compete for the same
 # shared-memory ports and CPU, and a loaded machine made them flaky.
 gtest_discover_tests(copo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 90 RUN_SERIAL TRUE)

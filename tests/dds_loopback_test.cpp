@@ -1,14 +1,18 @@
 // Fast DDS on loopback inside one process: fragments stream reliably and in order, a late
 // reader gets exactly the latest policy, and another run's partition sees nothing. Each run of
 // this test uses its own domain and partition so that concurrent runs never cross-talk.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <thread>
 
 #include "common/dds/dds_node.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/copo_trainer.h"
+#include "learner/heartbeat.h"
 #include "learner/wire_format.h"
 
 namespace copo {
@@ -114,6 +118,128 @@ TEST(DdsLoopback, OtherRunsPartitionSeesNothing) {
   }
   EXPECT_EQ(inbox.matched(), 0);
   EXPECT_EQ(inbox.pop(300ms), nullptr);
+}
+
+// deploy/dds/copo_profiles.xml describes the transports the code builds.
+TEST(DdsProfile, XmlProfileMatchesTheCodesTransports) {
+  auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->load_XML_profiles_file(COPO_SOURCE_DIR "/deploy/dds/copo_profiles.xml"),
+            ReturnCode_t::RETCODE_OK);
+  eprosima::fastdds::dds::DomainParticipantQos q;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("copo_participant", q),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_FALSE(q.transport().use_builtin_transports);
+  ASSERT_EQ(q.transport().user_transports.size(), 2u);
+  int shm = 0, udp = 0;
+  for (const auto& t : q.transport().user_transports) {
+    if (auto* s = dynamic_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(t.get())) {
+      EXPECT_EQ(s->segment_size(), 64u * 1024 * 1024);
+      ++shm;
+    }
+    if (auto* u = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get())) {
+      EXPECT_EQ(u->sendBufferSize, 4u * 1024 * 1024);
+      EXPECT_EQ(u->receiveBufferSize, 4u * 1024 * 1024);
+      ++udp;
+    }
+  }
+  EXPECT_EQ(shm, 1);
+  EXPECT_EQ(udp, 1);
+}
+
+// A participant configured from the XML profile talks to one configured in code.
+TEST(DdsProfile, ProfileNodeTalksToCodeNode) {
+  dds::QueueReader<wire::PolicyUpdate> inbox(4);
+  dds::DdsOptions from_xml = options("xml");
+  from_xml.profile_file = COPO_SOURCE_DIR "/deploy/dds/copo_profiles.xml";
+  dds::DdsNode reader_node(from_xml);
+  dds::DdsNode writer_node(options("xml"));
+  reader_node.create_reader(
+      reader_node.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
+      dds::TopicKind::kLatest, &inbox);
+  auto* w = writer_node.create_writer(
+      writer_node.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
+      dds::TopicKind::kLatest);
+  wire::PolicyUpdate u;
+  u.version(7);
+  ASSERT_TRUE(dds::write_with_retry(w, &u));
+  auto got = inbox.pop(10s);
+  ASSERT_NE(got, nullptr);
+  EXPECT_EQ(got->version(), 7u);
+}
+
+TEST(DdsOptions, BadEndpointsAndProfilesAreRefusedByName) {
+  std::string ip;
+  int port = 0;
+  dds::parse_ipv4_endpoint("10.0.0.1:11811", "--discovery-server", &ip, &port);
+  EXPECT_EQ(ip, "10.0.0.1");
+  EXPECT_EQ(port, 11811);
+  dds::parse_ipv4_endpoint("192.168.1.20", "--peers", &ip, &port);
+  EXPECT_EQ(port, 0);
+  for (const char* bad : {"10.0.0", "10.0.0.256", "a.b.c.d", "10.0.0.1:0", "10.0.0.1:70000",
+                          "10.0.0.1:", "", "10.0.0.1.5"}) {
+    try {
+      dds::parse_ipv4_endpoint(bad, "--peers", &ip, &port);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const dds::DdsError& e) {
+      EXPECT_NE(std::string(e.what()).find("--peers"), std::string::npos) << e.what();
+    }
+  }
+  dds::DdsOptions o = options("bad");
+  o.profile_file = "/nonexistent/profiles.xml";
+  try {
+    dds::DdsNode n(o);
+    ADD_FAILURE() << "a missing profile file was accepted";
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/profiles.xml"), std::string::npos);
+  }
+}
+
+// Heartbeats: the monitor counts live peers of the run, ignores other runs' and configs', notices
+// silence, and sees the learner's end-of-run announcement.
+TEST(Heartbeats, MonitorTracksPeersAndIgnoresOtherRuns) {
+  learner::PeerMonitor monitor("run-a", 42);
+  dds::DdsNode node(options("hb"));
+  auto* topic = node.topic("copo_heartbeat", TypeSupport(new wire::HeartbeatPubSubType()));
+  node.create_reader(topic, dds::TopicKind::kStatus, &monitor);
+  auto* writer = node.create_writer(topic, dds::TopicKind::kStatus);
+  wire::Heartbeat actor;
+  actor.run_id("run-a");
+  actor.role(wire::ACTOR);
+  actor.id(3);
+  actor.config_digest(42);
+  wire::Heartbeat stranger = actor;
+  stranger.run_id("run-b");
+  stranger.id(4);
+  wire::Heartbeat other_config = actor;
+  other_config.config_digest(43);
+  other_config.id(5);
+  {
+    learner::HeartbeatPublisher a(writer, actor, 50ms);
+    learner::HeartbeatPublisher b(writer, stranger, 50ms);
+    learner::HeartbeatPublisher c(writer, other_config, 50ms);
+    for (int i = 0; i < 100 && monitor.alive(wire::ACTOR, 1s) < 1; ++i)
+      std::this_thread::sleep_for(20ms);
+    EXPECT_EQ(monitor.alive(wire::ACTOR, 1s), 1);
+    const auto up = monitor.changes(1s);
+    ASSERT_EQ(up.size(), 1u);
+    EXPECT_EQ(up[0], "actor 3 up");
+    EXPECT_FALSE(monitor.learner_finished());
+  }
+  EXPECT_GT(monitor.foreign(), 0);
+  // Silence: after the publishers stop, the actor goes.
+  for (int i = 0; i < 100 && monitor.alive(wire::ACTOR, 200ms) > 0; ++i)
+    std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(monitor.alive(wire::ACTOR, 200ms), 0);
+  const auto gone = monitor.changes(200ms);
+  ASSERT_EQ(gone.size(), 1u);
+  EXPECT_EQ(gone[0].rfind("actor 3 gone", 0), 0u) << gone[0];
+  wire::Heartbeat learner_hb = actor;
+  learner_hb.role(wire::LEARNER);
+  learner_hb.id(0);
+  learner::HeartbeatPublisher l(writer, learner_hb, 50ms);
+  l.finish();
+  for (int i = 0; i < 100 && !monitor.learner_finished(); ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_TRUE(monitor.learner_finished());
 }
 
 }  // namespace

@@ -30,3 +30,21 @@ hidden: 32
 max_env_steps: 100000
 CFG
 }
+
+# actors_up LOG K...: the learner's log reports each of the actors K... up (heard from).
+actors_up() {
+  local log="$1"
+  shift
+  for k in "$@"; do grep -q "actor $k up" "$log" || return 1; done
+}
+
+# train_with_all LOG CSV ROWS K...: waits until the learner has heard every actor K..., then for
+# ROWS more iterations, so that every actor has had fragments trained on.
+train_with_all() {
+  local log="$1" csv="$2" rows="$3"
+  shift 3
+  wait_for 120 "actors $* up at the learner" actors_up "$log" "$@" || return 1
+  local base=0
+  [ -f "$csv" ] && base=$(($(wc -l < "$csv") - 1))
+  wait_for 120 "$rows iterations after all actors were up" rows_at_least "$csv" $((base + rows))
+}

@@ -50,7 +50,7 @@ SERVER=10.231.1.2:11811 RUN="mh-$$"
 setsid ip netns exec "$NS_L" fastdds discovery -i 0 -l 10.231.1.2 -p 11811 > "$TMP/discovery.log" 2>&1 &
 DISCOVERY=$!
 ip netns exec "$NS_L" "$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/run" \
-  --run-id "$RUN" --transport udp --discovery-server "$SERVER" --steps 600 > "$TMP/learner.log" 2>&1 &
+  --run-id "$RUN" --transport udp --discovery-server "$SERVER" > "$TMP/learner.log" 2>&1 &
 LEARNER=$!
 PIDS+=("$LEARNER")
 k=0
@@ -60,9 +60,9 @@ for ns in "$NS_A" "$NS_B"; do
   PIDS+=($!)
   k=$((k + 1))
 done
-timeout 150 tail --pid="$LEARNER" -f /dev/null || fail "the run did not finish in 150 s"
+train_with_all "$TMP/learner.log" "$TMP/run/progress.csv" 3 0 1 || fail "no training with both actors"
+kill -TERM "$LEARNER"
 wait "$LEARNER" || fail "learner failed"
-rows_at_least "$TMP/run/progress.csv" 3 || fail "fewer than 3 iterations"
 for k in 0 1; do
   n=$(sed -n "s/.*actor $k: \([0-9]*\) fragments trained on.*/\1/p" "$TMP/learner.log")
   [ "${n:-0}" -gt 0 ] || fail "no fragment of actor $k (in its own namespace) was trained on"

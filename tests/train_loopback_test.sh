@@ -22,7 +22,7 @@ for k in 0 1; do
   PIDS+=($!)
 done
 fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -20 "$f"; done; exit 1; }
-wait_for 120 "3 iterations in progress.csv" rows_at_least "$TMP/run/progress.csv" 3 || fail "no progress"
+train_with_all "$TMP/learner.log" "$TMP/run/progress.csv" 3 0 1 || fail "no progress"
 kill -TERM "${PIDS[@]}"
 codes=()
 for p in "${PIDS[@]}"; do wait "$p"; codes+=($?); done

@@ -46,27 +46,29 @@ void route_fastdds_log_to_spdlog() {
 
 void parse_ipv4_endpoint(const std::string& text, const std::string& what, std::string* ip,
                          int* port) {
+  auto all_digits = [](const std::string& x, size_t max_len) {
+    return !x.empty() && x.size() <= max_len &&
+           x.find_first_not_of("0123456789") == std::string::npos;
+  };
   const size_t colon = text.find(':');
   *ip = text.substr(0, colon);
   *port = 0;
   int parts = 0;
-  for (size_t i = 0, start = 0; i <= ip->size(); ++i) {
-    if (i < ip->size() && (*ip)[i] != '.') {
-      if ((*ip)[i] < '0' || (*ip)[i] > '9') parts = -100;
-      continue;
-    }
-    const std::string part = ip->substr(start, i - start);
-    if (part.empty() || part.size() > 3 || std::stoi(part) > 255) parts = -100;
+  bool ok = true;
+  size_t start = 0;
+  while (ok) {
+    const size_t dot = ip->find('.', start);
+    const std::string part = ip->substr(start, dot == std::string::npos ? dot : dot - start);
+    ok = all_digits(part, 3) && std::stoi(part) <= 255;
     ++parts;
-    start = i + 1;
+    if (dot == std::string::npos) break;
+    start = dot + 1;
   }
-  if (parts != 4)
+  if (!ok || parts != 4)
     throw DdsError(what + ": '" + text + "' is not an IPv4 address (a.b.c.d or a.b.c.d:port)");
   if (colon != std::string::npos) {
     const std::string p = text.substr(colon + 1);
-    const bool digits =
-        !p.empty() && p.size() <= 5 && p.find_first_not_of("0123456789") == std::string::npos;
-    if (!digits || std::stoi(p) < 1 || std::stoi(p) > 65535)
+    if (!all_digits(p, 5) || std::stoi(p) < 1 || std::stoi(p) > 65535)
       throw DdsError(what + ": port '" + p + "' in '" + text + "' is not in 1..65535");
     *port = std::stoi(p);
   }
