@@ -14,6 +14,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools  # DDS transport between actors and the learner
   libgtest-dev libbenchmark-dev   # tests and benchmarks
   ffmpeg                          # copo_render --video: encodes the frames into an MP4
+  iproute2                        # tests/multihost_test.sh: network namespaces as hosts
 )
 
 missing=()
