@@ -1,5 +1,5 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
-add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp copo_trainer.cpp progress_log.cpp)
+add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp copo_trainer.cpp progress_log.cpp evaluation.cpp progress_curves.cpp)
 target_include_directories(copo_learner_core PUBLIC ${PROJECT_SOURCE_DIR})
 # OpenMP lets Eigen run the GEMMs on several threads (Eigen::setNbThreads).
 find_package(OpenMP REQUIRED)
@@ -18,3 +18,11 @@ target_link_libraries(copo_train PRIVATE copo_learner_core CLI11::CLI11)
 
 add_executable(copo_learner copo_learner_main.cpp)
 target_link_libraries(copo_learner PRIVATE copo_heartbeat CLI11::CLI11)
+
+# Evaluation of trained populations (success, crash, ... per episode; mixed with IDM vehicles).
+add_executable(copo_eval copo_eval_main.cpp)
+target_link_libraries(copo_eval PRIVATE copo_learner_core copo_render_lib CLI11::CLI11)
+
+# Learning curves (PNG) from progress.csv files.
+add_executable(copo_plot copo_plot_main.cpp)
+target_link_libraries(copo_plot PRIVATE copo_learner_core PkgConfig::CAIRO CLI11::CLI11)

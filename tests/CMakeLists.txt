@@ -24,6 +24,7 @@ add_executable(copo_learner_tests
   experiment_config_test.cpp
   checkpoint_test.cpp
   baselines_test.cpp
+  evaluation_test.cpp
 )
 target_compile_definitions(copo_learner_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(copo_learner_tests PRIVATE copo_learner_core GTest::gtest_main)

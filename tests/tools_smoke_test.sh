@@ -66,4 +66,36 @@ for key in scene agents obs_dim env_steps_per_s agent_steps_per_s mean_alive_age
   echo "$json" | grep -q "\"$key\": " || fail "bench JSON lacks $key: $json"
 done
 echo "$json" | grep -q '"obs_dim": 91' || fail "obs_dim is not 91: $json"
+# Evaluation and curves of a tiny trained run.
+cat > "$TMP/tiny.pbtxt" <<'CFG'
+scene { name: "intersection" num_agents: 6 horizon: 250 }
+algorithm: "copo"
+env_steps_per_batch: 100
+hidden: 16
+max_env_steps: 300
+CFG
+"$BIN/learner/copo_train" --config "$TMP/tiny.pbtxt" --run-dir "$TMP/run" > /dev/null 2>&1 || fail "copo_train failed"
+"$BIN/learner/copo_eval" --checkpoint "$TMP/run/checkpoint.bin" --scene intersection --episodes 2 \
+  --idm-fractions 0,0.5 --json "$TMP/e.json" --csv "$TMP/e.csv" --trajectory "$TMP/traj.png" --at 100 \
+  --width 400 > "$TMP/eval.out" || fail "copo_eval failed"
+for key in success crash out_of_road max_step reward efficiency safety failures; do
+  grep -q "\"$key\": {\"mean\": " "$TMP/e.json" || fail "eval JSON lacks $key"
+done
+[ "$(wc -l < "$TMP/e.csv")" -eq 3 ] || fail "eval CSV: expected a header and 2 rows"
+[ "$(head -c 8 "$TMP/traj.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "trajectory is not a PNG"
+set +e
+msg="$("$BIN/learner/copo_eval" --checkpoint "$TMP/run/checkpoint.bin" --scene roundabout 2>&1)"; rc=$?
+set -e
+[ $rc -eq 2 ] && echo "$msg" | grep -q "trained on intersection, not on roundabout" || fail "scene mismatch not refused: $msg"
+head -c 200 "$TMP/run/checkpoint.bin" > "$TMP/torn.bin"
+set +e
+msg="$("$BIN/learner/copo_eval" --checkpoint "$TMP/torn.bin" 2>&1)"; rc=$?
+set -e
+[ $rc -eq 2 ] && echo "$msg" | grep -q "torn.bin" || fail "torn checkpoint not refused by name: $msg"
+"$BIN/learner/copo_plot" --out "$TMP/curve.png" --smooth 1 "CoPO=$TMP/run" > /dev/null || fail "copo_plot failed"
+[ "$(head -c 8 "$TMP/curve.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "curve is not a PNG"
+set +e
+msg="$("$BIN/learner/copo_plot" --out "$TMP/c2.png" "$TMP/run" 2>&1)"; rc=$?
+set -e
+[ $rc -eq 2 ] && echo "$msg" | grep -q "LABEL=RUN_DIR" || fail "bad curve spec not refused: $msg"
 echo "tools smoke test passed"
