@@ -64,3 +64,5 @@ set_tests_properties(multihost PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETUR
 # The transport benchmark runs (tiny sizes): it measures, this only checks that it works.
 add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/copo_transport_bench --json --senders 2 --fragments 4 --repeats 1 --rounds 5 --agents 10 --fragment-length 50)
 set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")
+add_test(NAME sweep_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(sweep_report PROPERTIES TIMEOUT 600)

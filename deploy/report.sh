@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# One report over a set of runs named SCENE_ALGO_sSEED (deploy/sweep.sh makes them): learning
+# curves per scene (mean and std over seeds; curriculum phases for CL), the LCF of CoPO over
+# training, the evaluation of every final checkpoint (20 episodes, the paper's protocol), the
+# generalisation table with 0 / 25 / 50 / 75 % rule-based vehicles, and trajectory figures of
+# the trained populations. Writes PNG, CSV and OUT/README.md, which gathers them.
+# Usage: deploy/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+RUNS="$ROOT/runs/sweep" OUT="$ROOT/docs/results" EPISODES=20 FRACTIONS="0,0.25,0.5,0.75"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs) RUNS="${2:?--runs needs a directory}"; shift 2 ;;
+    --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
+    --episodes) EPISODES="${2:?--episodes needs a number}"; shift 2 ;;
+    --fractions) FRACTIONS="${2:?--fractions needs a list}"; shift 2 ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
+    *) echo "report.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[ -d "$RUNS" ] || { echo "report.sh: no run directory $RUNS" >&2; exit 2; }
+for t in copo_eval copo_plot; do
+  [ -x "$BUILD/learner/$t" ] || bash "$ROOT/deploy/build.sh"
+done
+mkdir -p "$OUT"
+declare -A GROUP  # "scene algo" -> comma-separated run directories
+for d in "$RUNS"/*_s[0-9]*; do
+  [ -f "$d/progress.csv" ] && [ "$(wc -l < "$d/progress.csv")" -gt 1 ] || continue
+  name="$(basename "$d")"
+  seedless="${name%_s[0-9]*}"
+  for scene in roundabout intersection tollgate bottleneck parking_lot; do
+    case "$seedless" in "${scene}_"*) GROUP["$scene ${seedless#${scene}_}"]+="${GROUP["$scene ${seedless#${scene}_}"]:+,}$d" ;; esac
+  done
+done
+[ ${#GROUP[@]} -gt 0 ] || { echo "report.sh: no runs named SCENE_ALGO_sSEED with progress in $RUNS" >&2; exit 2; }
+label() { case "$1" in copo) echo CoPO ;; ipo) echo IPO ;; mfpo) echo MFPO ;; cl) echo CL ;; ccppo) echo CCPPO ;; *) echo "$1" ;; esac; }
+EVAL="$OUT/evaluation.csv"
+rm -f "$EVAL"
+scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
+for scene in $scenes; do
+  curves=()
+  for key in $(printf '%s\n' "${!GROUP[@]}" | grep "^$scene " | cut -d' ' -f2 | sort); do
+    curves+=("$(label "$key")=${GROUP["$scene $key"]}")
+    first="${GROUP["$scene $key"]%%,*}"
+    if [ "$key" = copo ]; then
+      "$BUILD/learner/copo_plot" --out "$OUT/${scene}_lcf.png" --column lcf_mean_deg --band-column lcf_std_deg \
+        --title "$scene: LCF mean and std (degrees), CoPO" --ylabel "LCF (deg)" "CoPO=$first"
+    fi
+    IFS=, read -ra dirs <<< "${GROUP["$scene $key"]}"
+    for d in "${dirs[@]}"; do
+      [ -f "$d/checkpoint.bin" ] || continue
+      extra=()
+      [ "$d" = "$first" ] && extra=(--trajectory "$OUT/${scene}_${key}_trajectory.png" --at 300 --width 1200)
+      "$BUILD/learner/copo_eval" --checkpoint "$d/checkpoint.bin" --episodes "$EPISODES" \
+        --idm-fractions "$FRACTIONS" --label "$(label "$key")" --csv "$EVAL" "${extra[@]}"
+    done
+  done
+  "$BUILD/learner/copo_plot" --out "$OUT/${scene}_success.png" --title "$scene: training success rate" \
+    --ylabel "success rate" "${curves[@]}"
+done
+
+# Markdown: the evaluation (no rule-based vehicles), the generalisation table, the figures.
+{
+  echo "# Results"
+  echo
+  echo "Made by \`deploy/report.sh --runs $RUNS\` on $(date -u +%F). Evaluation: $EPISODES episodes per"
+  echo "checkpoint, stochastic actions, LCF drawn from the learned distribution; mean over seeds of the"
+  echo "per-episode means. Training figures: mean and std over seeds, smoothed over 5 iterations."
+  echo
+  echo "## Test success / failures per episode"
+  echo
+  awk -F, -v fr=0 'NR > 1 && $3 == fr {
+      k = $1 SUBSEP $2; s[k] += $6; f[k] += $12; n[k]++; st[k] += $4; algos[$1] = 1; scenes[$2] = 1 }
+    END {
+      ns = split("roundabout intersection tollgate bottleneck parking_lot", order, " ")
+      line = "| |"; sep = "|---|"
+      for (i = 1; i <= ns; i++) if (order[i] in scenes) { line = line " " order[i] " |"; sep = sep "---|" }
+      print line; print sep
+      for (a in algos) {
+        line = "| " a " |"
+        for (i = 1; i <= ns; i++) if (order[i] in scenes) {
+          k = a SUBSEP order[i]
+          if (n[k]) line = line sprintf(" %.3f / %.1f (%d seed%s, %.0fk steps) |", s[k] / n[k], f[k] / n[k], n[k], n[k] > 1 ? "s" : "", st[k] / n[k] / 1000)
+          else line = line " - |"
+        }
+        print line
+      }
+    }' "$EVAL"
+  echo
+  echo "## Runs"
+  echo
+  echo "| run | env steps | wall-clock | training success (last 5 iterations) |"
+  echo "|---|---|---|---|"
+  for key in $(printf '%s\n' "${!GROUP[@]}" | sort | tr ' ' ':'); do
+    IFS=, read -ra dirs <<< "${GROUP["${key/:/ }"]}"
+    for d in "${dirs[@]}"; do
+      # Wall-clock over resumed segments: elapsed_s restarts with each process.
+      awk -F, -v name="$(basename "$d")" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "elapsed_s") e = i; next }
+        { if ($e < prev) total += prev; prev = $e; steps = $2; s[NR] = $5 }
+        END { total += prev; m = 0; c = 0; for (i = NR; i > NR - 5 && i > 1; i--) { m += s[i]; c++ }
+              printf("| %s | %d | %dh%02dm | %.3f |\n", name, steps, total / 3600, (total % 3600) / 60, c ? m / c : 0) }' "$d/progress.csv"
+    done
+  done
+  echo
+  echo "## Generalisation: success with a share of rule-based (IDM) vehicles"
+  echo
+  awk -F, 'NR > 1 { k = $1 SUBSEP $3 SUBSEP $2; s[k] += $6; n[k]++; rows[$1 SUBSEP $3] = 1; scenes[$2] = 1 }
+    END {
+      ns = split("roundabout intersection tollgate bottleneck parking_lot", order, " ")
+      line = "| algorithm | IDM share |"; sep = "|---|---|"
+      for (i = 1; i <= ns; i++) if (order[i] in scenes) { line = line " " order[i] " |"; sep = sep "---|" }
+      print line; print sep
+      for (r in rows) {
+        split(r, p, SUBSEP)
+        line = sprintf("| %s | %.0f %% |", p[1], 100 * p[2])
+        for (i = 1; i <= ns; i++) if (order[i] in scenes) {
+          k = p[1] SUBSEP p[2] SUBSEP order[i]
+          line = line (n[k] ? sprintf(" %.3f |", s[k] / n[k]) : " - |")
+        }
+        print line
+      }
+    }' "$EVAL" | { read -r h; read -r s; echo "$h"; echo "$s"; sort; }
+  echo
+  echo "Every row: \`$(basename "$EVAL")\` (crash, out-of-road, max-step rates, reward, efficiency, safety)."
+  for scene in $scenes; do
+    echo
+    echo "## $scene"
+    echo
+    echo "![training success]($(basename "$OUT")/${scene}_success.png)" | sed "s|$(basename "$OUT")/||"
+    [ -f "$OUT/${scene}_lcf.png" ] && echo && echo "![LCF](${scene}_lcf.png)"
+    for f in "$OUT/${scene}"_*_trajectory.png; do
+      [ -f "$f" ] && echo && echo "![trajectories]($(basename "$f"))"
+    done
+  done
+} > "$OUT/README.md"
+echo "report: $OUT/README.md" >&2
