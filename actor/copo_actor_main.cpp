@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "actor/send_credit.h"
 #include "common/dds/dds_flags.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
@@ -118,29 +119,11 @@ int main(int argc, char** argv) {
 
     uint64_t version = 0, sequence = 0;
     bool have_policy = false, learner_up = false;
-    // Sending credit, in fragments. Each new policy version means the learner consumed a batch:
-    // it grants this actor its share of one (by the actors alive), capped at `run_ahead` shares,
-    // and nothing while the learner reports a backlog of `run_ahead` batches or more. So
-    // production follows consumption and the policy lag stays bounded; fast actors idle (and
-    // leave the CPU to the learner), slow ones keep sampling. Synchronous: one per version.
-    double credit = 0;
-    const double batch_fragments = double(c_batch) / fragment_length;
-    auto share = [&] {
-      const int actors = std::max(1, peers.alive(copo::wire::ACTOR, std::chrono::seconds(3)));
-      return batch_fragments / actors;
-    };
-    auto on_new_version = [&](const copo::wire::PolicyUpdate& u, bool first) {
-      if (u.synchronous()) {
-        credit = 1;
-      } else if (run_ahead <= 0) {
-        credit = 1e18;
-      } else if (first || u.version() < version) {
-        credit = share();
-      } else if (u.queued_fragments() < run_ahead * batch_fragments) {
-        credit = std::min(run_ahead * share(), credit + double(u.version() - version) * share());
-      }
-    };
-    auto may_send = [&] { return credit > 1e-9; };
+    // Flow control (actor/send_credit.h).
+    copo::actor::SendCredit credit(double(c_batch) / fragment_length, run_ahead);
+    auto actors_alive = [&] { return peers.alive(copo::wire::ACTOR, std::chrono::seconds(3)); };
+    auto may_send = [&] { return credit.may_send(actors_alive()); };
+    auto last_version_at = Clock::now();
     long bad_policies = 0, env_steps = 0;
     auto silent_since = Clock::now();
     const auto start = Clock::now();
@@ -158,7 +141,10 @@ int main(int argc, char** argv) {
             spdlog::warn("actor {}: policy update ignored: {}", actor_id, e.what());
           continue;
         }
-        if (!have_policy || u->version() != version) on_new_version(*u, !have_policy);
+        if (!have_policy || u->version() != version) {
+          credit.on_version(u->version(), u->synchronous(), u->queued_fragments(), actors_alive());
+          last_version_at = Clock::now();
+        }
         // Synchronous: the learner says how many env steps each actor samples per version.
         const int steps_now = u->synchronous() && u->sync_steps() > 0
                                   ? static_cast<int>(u->sync_steps())
@@ -192,6 +178,12 @@ int main(int argc, char** argv) {
         }
         continue;
       }
+      if (have_policy && !may_send() && Clock::now() - last_version_at > std::chrono::seconds(10)) {
+        spdlog::info("actor {}: no new policy for 10 s at version {}; one more fragment", actor_id,
+                     version);
+        credit.on_stall();
+        last_version_at = Clock::now();
+      }
       if (!have_policy || !may_send()) continue;
       copo::learner::RolloutCollector& col = *collectors[sequence % collectors.size()];
       copo::learner::Batch b;
@@ -205,7 +197,7 @@ int main(int argc, char** argv) {
       });
       if (sent) {
         ++sequence;
-        credit -= 1;
+        credit.sent();
         env_steps += b.env_steps;
         heartbeat.set_fragments_sent(sequence);
         heartbeat.set_env_steps_per_s(env_steps /

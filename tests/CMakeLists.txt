@@ -25,6 +25,7 @@ add_executable(copo_learner_tests
   checkpoint_test.cpp
   baselines_test.cpp
   evaluation_test.cpp
+  send_credit_test.cpp
 )
 target_compile_definitions(copo_learner_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(copo_learner_tests PRIVATE copo_learner_core GTest::gtest_main)
@@ -54,7 +55,7 @@ add_test(NAME learning COMMAND copo_learning_tests)
 set_tests_properties(learning PROPERTIES LABELS long TIMEOUT 1800)
 
 # Distributed runs: separate learner and actor processes on private DDS domains, one at a time.
-foreach(t train_loopback sync_reproduce train_script)
+foreach(t train_loopback sync_reproduce train_script fault)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(${t} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
