@@ -4,12 +4,15 @@
 // learner runs synchronously (max_policy_lag 0) it samples exactly one fragment per policy
 // version. It pauses while the learner is silent (a restarted learner is picked up), exits when
 // the learner announces the end of the run, on SIGINT / SIGTERM, or after --learner-timeout.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "actor/send_credit.h"
@@ -118,6 +121,9 @@ int main(int argc, char** argv) {
                  actor_id, run_id, o.domain, scenes);
 
     uint64_t version = 0, sequence = 0;
+    // A restarted actor is a new sender: its sequence numbers start again under a new incarnation.
+    const uint64_t incarnation =
+        (uint64_t(std::random_device{}()) << 32) ^ std::random_device{}() ^ uint64_t(::getpid());
     bool have_policy = false, learner_up = false;
     // Flow control (actor/send_credit.h).
     copo::actor::SendCredit credit(double(c_batch) / fragment_length, run_ahead);
@@ -189,7 +195,7 @@ int main(int argc, char** argv) {
       copo::learner::Batch b;
       col.collect(policy, lcf, b);
       copo::wire::TrajectoryFragment f = copo::learner::to_fragment(
-          b, {run_id, actor_id, sequence, version, c.scene.scene, digest});
+          b, {run_id, actor_id, sequence, version, c.scene.scene, digest, incarnation});
       // Blocks while the learner's queue is full (back-pressure), not past a stop or its silence.
       const bool sent = copo::dds::write_blocking(writer, &f, [&] {
         return !copo::stop_requested() && peers.alive(copo::wire::LEARNER, silence) > 0 &&

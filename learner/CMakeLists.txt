@@ -6,7 +6,7 @@ find_package(OpenMP REQUIRED)
 target_link_libraries(copo_learner_core PUBLIC copo_common copo_sim copo_proto Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 # Conversions to and from the DDS wire types.
-add_library(copo_wire STATIC wire_format.cpp)
+add_library(copo_wire STATIC wire_format.cpp fragment_gate.cpp)
 target_link_libraries(copo_wire PUBLIC copo_learner_core copo_idl)
 
 # Heartbeats and peer liveness of a distributed run.

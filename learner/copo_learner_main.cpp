@@ -21,6 +21,7 @@
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
+#include "learner/fragment_gate.h"
 #include "learner/heartbeat.h"
 #include "learner/progress_log.h"
 #include "learner/wire_format.h"
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   std::string config_path, run_dir = "runs/learner", run_id = "run", log_level, resume_path;
   int max_policy_lag = 4, checkpoint_every = 10, sync_actors = 1;
   double actor_timeout_s = 3.0;
-  long steps = -1;
+  long steps = -1, max_transitions = 200000;
   copo::dds::DdsFlags dds;
   app.add_option("--config", config_path, "experiment config (deploy/configs/*.pbtxt)")->required();
   app.add_option("--run-dir", run_dir, "progress.csv, checkpoint.bin and the log go here");
@@ -61,6 +62,9 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint-every", checkpoint_every, "iterations between checkpoints")
       ->check(CLI::PositiveNumber);
   app.add_option("--actor-timeout", actor_timeout_s, "seconds without a heartbeat: actor gone")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-fragment-transitions", max_transitions,
+                 "larger fragments are refused as oversized")
       ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "log level");
   copo::dds::add_dds_flags(app, dds);
@@ -141,19 +145,27 @@ int main(int argc, char** argv) {
                  run_id, o.domain, c.env_steps_per_batch,
                  synchronous ? "synchronous"
                              : "asynchronous, max policy lag " + std::to_string(max_policy_lag));
-    std::map<std::string, long> rejected;
-    std::map<long, ActorAccount> accounts;
-    long fragments = 0, rejects = 0;
+    copo::learner::GateSettings gs;
+    gs.run_id = run_id;
+    gs.config_digest = digest;
+    gs.obs_dim = trainer.collector().obs_dim();
+    gs.max_policy_lag = max_policy_lag;
+    gs.synchronous = synchronous;
+    gs.sync_actors = sync_actors;
+    gs.max_transitions = max_transitions;
+    copo::learner::FragmentGate gate(gs);
+    std::map<long, ActorAccount> accounts;  // bounded: a flood of made-up actor ids is not kept
+    auto account = [&](long actor) -> ActorAccount* {
+      if (accounts.size() >= 4096 && !accounts.count(actor)) return nullptr;
+      return &accounts[actor];
+    };
+    long fragments = 0;
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     auto last_wait_log = start;
-    auto reject = [&](const std::string& reason, long actor) {
-      ++rejected[reason];
-      ++rejects;
-      ++accounts[actor].rejected;
-    };
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
       std::vector<Part> parts;
+      std::vector<long> batch_actors;
       long part_steps = 0;
       double lag_sum = 0;
       while (part_steps < c.env_steps_per_batch && !copo::stop_requested()) {
@@ -161,56 +173,25 @@ int main(int argc, char** argv) {
         auto f = inbox.pop(200ms);
         if (!f) {
           if (std::chrono::steady_clock::now() - last_wait_log > 10s) {
-            spdlog::info("waiting for fragments ({} actors alive, {} rejected so far{})",
-                         peers.alive(copo::wire::ACTOR, actor_timeout), rejects,
-                         rejected.empty() ? "" : ", last reason: " + rejected.rbegin()->first);
+            spdlog::info("waiting for fragments ({} actors alive, {} rejected so far)",
+                         peers.alive(copo::wire::ACTOR, actor_timeout), gate.total_rejected());
             last_wait_log = std::chrono::steady_clock::now();
           }
           continue;
         }
         const long actor = f->actor_id();
         const long current = trainer.iteration();
-        const long version = static_cast<long>(f->policy_version());
-        if (f->run_id() != run_id) {
-          reject("run id", actor);
-          continue;
-        }
-        if (f->config_digest() != digest) {
-          reject("config digest", actor);
-          continue;
-        }
-        if (version > current) {
-          reject("policy version from the future", actor);
-          continue;
-        }
-        if (current - version > max_policy_lag) {
-          reject("stale policy", actor);
-          continue;
-        }
-        // Synchronous: exactly one fragment from each of actors 0..N-1 makes the batch.
-        if (synchronous && (actor < 0 || actor >= sync_actors)) {
-          reject("actor outside the synchronous set", actor);
-          continue;
-        }
-        if (synchronous && std::any_of(parts.begin(), parts.end(),
-                                       [&](const Part& p) { return p.actor == actor; })) {
-          reject("second fragment of an actor in a synchronous batch", actor);
-          continue;
-        }
         Part p;
+        const std::string reason = gate.check(*f, current, batch_actors, &p.batch);
+        if (!reason.empty()) {
+          gate.reject(reason, *f);
+          if (auto* a = account(actor)) ++a->rejected;
+          continue;
+        }
         p.actor = actor;
         p.sequence = f->sequence_number();
-        try {
-          p.batch = copo::learner::from_fragment(*f);
-        } catch (const copo::learner::WireError& e) {
-          if (rejected["malformed"] < 5) spdlog::warn("rejected: {}", e.what());
-          reject("malformed", actor);
-          continue;
-        }
-        if (p.batch.obs_dim != trainer.collector().obs_dim()) {
-          reject("obs_dim", actor);
-          continue;
-        }
+        batch_actors.push_back(actor);
+        const long version = static_cast<long>(f->policy_version());
         part_steps += p.batch.env_steps;
         lag_sum += current - version;
         parts.push_back(std::move(p));
@@ -229,7 +210,7 @@ int main(int argc, char** argv) {
       copo::learner::Batch acc;
       for (const Part& p : parts) {
         copo::learner::append_batch(acc, p.batch);
-        ++accounts[p.actor].trained;
+        if (auto* a = account(p.actor)) ++a->trained;
       }
       fragments += static_cast<long>(parts.size());
       const int batch_agents = agents_now();
@@ -241,7 +222,7 @@ int main(int argc, char** argv) {
       x.max_env_steps = c.max_env_steps;
       x.num_agents = batch_agents;
       x.fragments = fragments;
-      x.rejected = rejects;
+      x.rejected = gate.total_rejected();
       x.actors_alive = peers.alive(copo::wire::ACTOR, actor_timeout);
       x.policy_lag = parts.empty() ? 0.0 : lag_sum / parts.size();
       progress.row(s, x);
@@ -255,7 +236,7 @@ int main(int argc, char** argv) {
                  trainer.iteration(), trainer.env_steps());
     // Tell the actors the run is over (they exit) rather than letting them think we crashed.
     heartbeat.finish();
-    for (const auto& [k, v] : rejected) spdlog::info("rejected {} fragments: {}", v, k);
+    for (const auto& [k, v] : gate.rejected()) spdlog::info("rejected {} fragments: {}", v, k);
     for (const auto& [actor, a] : accounts)
       spdlog::info("actor {}: {} fragments trained on, {} rejected", actor, a.trained, a.rejected);
     if (inbox.dropped() > 0)

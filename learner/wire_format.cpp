@@ -35,6 +35,7 @@ wire::TrajectoryFragment to_fragment(const Batch& b, const FragmentHeader& h) {
   f.sequence_number(h.sequence_number);
   f.policy_version(h.policy_version);
   f.config_digest(h.config_digest);
+  f.incarnation(h.incarnation);
   f.scene(h.scene);
   f.obs_dim(b.obs_dim);
   const bool own_critic = b.critic_obs.size() == 0;

@@ -27,6 +27,7 @@ struct FragmentHeader {
   uint64_t policy_version = 0;
   std::string scene;
   uint64_t config_digest = 0;
+  uint64_t incarnation = 0;
 };
 
 // FNV-1a over the serialised experiment config: actors and learner compare it.

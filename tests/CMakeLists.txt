@@ -67,3 +67,9 @@ add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/co
 set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")
 add_test(NAME sweep_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(sweep_report PROPERTIES TIMEOUT 600)
+
+# A hostile peer for tests/hostile_test.sh: malformed and forged fragments.
+add_executable(copo_inject copo_inject.cpp)
+target_link_libraries(copo_inject PRIVATE copo_heartbeat CLI11::CLI11)
+add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,79 @@
+#include "learner/fragment_gate.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "learner/wire_format.h"
+
+namespace copo::learner {
+
+std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_version,
+                                const std::vector<long>& batch_actors, Batch* out) {
+  detail_.clear();
+  if (f.run_id() != s_.run_id) return "run id";
+  if (f.config_digest() != s_.config_digest) return "config digest";
+  long transitions = 0;
+  for (const auto& seg : f.segments()) transitions += static_cast<long>(seg.length());
+  if (transitions > s_.max_transitions || f.segments().size() > size_t(s_.max_transitions)) {
+    detail_ = std::to_string(transitions) + " transitions";
+    return "oversized";
+  }
+  try {
+    *out = from_fragment(f);
+  } catch (const WireError& e) {
+    detail_ = e.what();
+    return "malformed";
+  }
+  if (out->obs_dim != s_.obs_dim) {
+    detail_ =
+        "obs_dim " + std::to_string(out->obs_dim) + ", expected " + std::to_string(s_.obs_dim);
+    return "obs_dim";
+  }
+  // Replays: every (actor, incarnation) sends increasing sequence numbers.
+  const std::pair<long, uint64_t> sender{f.actor_id(), f.incarnation()};
+  auto it = last_sequence_.find(sender);
+  if (it != last_sequence_.end() && f.sequence_number() <= it->second) {
+    detail_ =
+        "sequence " + std::to_string(f.sequence_number()) + " after " + std::to_string(it->second);
+    return "duplicate or replayed sequence number";
+  }
+  if (it == last_sequence_.end()) {
+    if (sender_order_.size() >= s_.max_senders) {  // bounded memory under a flood of senders
+      last_sequence_.erase(sender_order_.front());
+      sender_order_.pop_front();
+    }
+    sender_order_.push_back(sender);
+  }
+  last_sequence_[sender] = f.sequence_number();
+  const long version = static_cast<long>(f.policy_version());
+  if (f.policy_version() > static_cast<uint64_t>(current_version))
+    return "policy version from the future";
+  if (current_version - version > s_.max_policy_lag) return "stale policy";
+  if (s_.synchronous) {
+    if (f.actor_id() < 0 || f.actor_id() >= s_.sync_actors)
+      return "actor outside the synchronous set";
+    if (std::find(batch_actors.begin(), batch_actors.end(), f.actor_id()) != batch_actors.end())
+      return "second fragment of an actor in a synchronous batch";
+  }
+  return "";
+}
+
+void FragmentGate::reject(const std::string& reason, const wire::TrajectoryFragment& f) {
+  ++rejected_[reason];
+  ++total_;
+  const auto now = std::chrono::steady_clock::now();
+  auto last = last_log_.find(reason);
+  if (last != last_log_.end() && now - last->second < std::chrono::seconds(10)) {
+    ++unlogged_[reason];
+    return;
+  }
+  const long skipped = unlogged_[reason];
+  unlogged_[reason] = 0;
+  last_log_[reason] = now;
+  spdlog::warn("rejected fragment {} of actor {}: {}{}{}", f.sequence_number(), f.actor_id(),
+               reason, detail_.empty() ? "" : " (" + detail_ + ")",
+               skipped > 0 ? " [" + std::to_string(skipped) + " more since the last line]" : "");
+}
+
+}  // namespace copo::learner
