@@ -17,14 +17,16 @@ run() {  # run NAME [inject]
     --domain "$domain" --max-policy-lag 0 --steps 6000 --max-fragment-transitions 20000 > "$TMP/$name.log" 2>&1 &
   local learner=$!
   PIDS+=("$learner")
-  "$BUILD/actor/copo_actor" --config "$TMP/small.pbtxt" --actor-id 0 --run-id "$run" --domain "$domain" \
-    --learner-timeout 60 > "$TMP/$name-actor.log" 2>&1 &
-  local actor=$!
-  PIDS+=("$actor")
+  # The intruder goes first and is done (its samples acknowledged by the learner) before the
+  # actor starts, so that it cannot miss the run however fast the machine trains.
   if [ "${2:-}" = inject ]; then
     "$BUILD/tests/copo_inject" --config "$TMP/small.pbtxt" --run-id "$run" --domain "$domain" --copies 2 \
       > "$TMP/inject.json" 2> "$TMP/inject.log" || fail "copo_inject failed"
   fi
+  "$BUILD/actor/copo_actor" --config "$TMP/small.pbtxt" --actor-id 0 --run-id "$run" --domain "$domain" \
+    --learner-timeout 60 > "$TMP/$name-actor.log" 2>&1 &
+  local actor=$!
+  PIDS+=("$actor")
   timeout 150 tail --pid="$learner" -f /dev/null || fail "$name did not finish"
   wait "$learner" || fail "$name: the learner failed"
   wait "$actor" || fail "$name: the actor failed"
