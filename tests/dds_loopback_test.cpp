@@ -194,6 +194,56 @@ TEST(DdsOptions, BadEndpointsAndProfilesAreRefusedByName) {
   }
 }
 
+// A participant never takes the ports a killed process left behind (their /dev/shm files), so
+// that peers' stale handles to them cannot swallow what is sent to a restarted process.
+TEST(DdsParticipantIds, PortsLeftByKilledProcessesAreSkipped) {
+  char dir[] = "/tmp/copo_shm_XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string prefix = std::string(dir) + "/fastrtps_";
+  auto touch = [&](int port) {
+    FILE* f = std::fopen((prefix + "port" + std::to_string(port)).c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fclose(f);
+  };
+  const int domain = 7, base = 7400 + 250 * domain;
+  EXPECT_EQ(dds::first_unused_participant_id(domain, 64, prefix), 0);
+  touch(base + 10);  // id 0: metatraffic port left
+  touch(base + 13);  // id 1: user port left
+  EXPECT_EQ(dds::first_unused_participant_id(domain, 64, prefix), 2);
+  EXPECT_EQ(dds::first_unused_participant_id(domain + 1, 64, prefix), 0);  // other domain
+  EXPECT_EQ(dds::first_unused_participant_id(domain, 2, prefix), -1);
+  std::system(("rm -rf " + std::string(dir)).c_str());
+
+  // Real nodes: a leftover of id 0 on this domain is skipped, a live node's ports too, and the
+  // nodes still talk.
+  dds::DdsOptions o = options("ids");
+  const int first = dds::first_unused_participant_id(o.domain);
+  ASSERT_GE(first, 0);
+  const std::string leftover =
+      "/dev/shm/fastrtps_port" + std::to_string(7400 + 250 * o.domain + 10 + 2 * first);
+  FILE* f = std::fopen(leftover.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  {
+    dds::QueueReader<wire::PolicyUpdate> inbox(4);
+    dds::DdsNode a(o), b(o);
+    EXPECT_GT(a.participant_id(), first);
+    EXPECT_GT(b.participant_id(), a.participant_id());
+    b.create_reader(b.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
+                    dds::TopicKind::kLatest, &inbox);
+    auto* w =
+        a.create_writer(a.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
+                        dds::TopicKind::kLatest);
+    wire::PolicyUpdate u;
+    u.version(3);
+    ASSERT_TRUE(dds::write_with_retry(w, &u));
+    auto got = inbox.pop(10s);
+    ASSERT_NE(got, nullptr);
+    EXPECT_EQ(got->version(), 3u);
+  }
+  std::remove(leftover.c_str());
+}
+
 // Heartbeats: the monitor counts live peers of the run, ignores other runs' and configs', notices
 // silence, and sees the learner's end-of-run announcement.
 TEST(Heartbeats, MonitorTracksPeersAndIgnoresOtherRuns) {

@@ -5,6 +5,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -74,6 +75,18 @@ void parse_ipv4_endpoint(const std::string& text, const std::string& what, std::
   }
 }
 
+int first_unused_participant_id(int domain, int max_id, const std::string& shm_dir_prefix) {
+  // RTPS well-known ports (PB 7400, DG 250, PG 2, d1 10, d3 11).
+  const int base = 7400 + 250 * domain;
+  for (int id = 0; id < max_id; ++id) {
+    const int meta = base + 10 + 2 * id, user = base + 11 + 2 * id;
+    if (::access((shm_dir_prefix + "port" + std::to_string(meta)).c_str(), F_OK) != 0 &&
+        ::access((shm_dir_prefix + "port" + std::to_string(user)).c_str(), F_OK) != 0)
+      return id;
+  }
+  return -1;
+}
+
 DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
   if (o.domain < 0 || o.domain > 101)
     throw DdsError("DDS domain " + std::to_string(o.domain) + " outside 0..101");
@@ -128,9 +141,21 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
     if (port > 0) loc.port = port;
     builtin.initialPeersList.push_back(loc);
   }
+  if (pqos.wire_protocol().participant_id < 0) {
+    const int id = first_unused_participant_id(o.domain);
+    if (id < 0)
+      spdlog::warn(
+          "DDS: every participant id of domain {} has shared-memory leftovers of killed "
+          "processes (/dev/shm/fastrtps_port{}..{}); remove them while no process of the domain "
+          "runs, or a restarted process may not be heard",
+          o.domain, 7400 + 250 * o.domain + 10, 7400 + 250 * o.domain + 10 + 2 * 64 + 1);
+    pqos.wire_protocol().participant_id = id;
+  }
   participant_ = factory->create_participant(o.domain, pqos);
   if (!participant_)
     throw DdsError("DDS: cannot create a participant on domain " + std::to_string(o.domain));
+  participant_id_ = participant_->get_qos().wire_protocol().participant_id;
+  spdlog::debug("DDS: participant id {} on domain {}", participant_id_, o.domain);
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
   if (!o.partition.empty()) {

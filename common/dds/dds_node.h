@@ -65,6 +65,18 @@ class DdsError : public std::runtime_error {
 // spdlog, and sets Fast DDS's verbosity to Warning.
 void route_fastdds_log_to_spdlog();
 
+// Why a participant never reuses the ports of a killed one: Fast DDS 2.9.1 picks the first
+// participant id whose ports open, and opens the shared-memory port of a process killed with
+// -9 by "resetting the zombie". Peers that still hold the old port race with that reset (their
+// own recovery can remove the port the newcomer listens on), and then nothing they send reaches
+// it, ever: a learner restarted after kill -9 was never heard by the waiting actors (CI, under
+// load). Every port ever listened on or written to leaves a file /dev/shm/<shm_dir_prefix>port<N>
+// until `fastdds shm clean` or a reboot, so the first id in 0..max_id-1 whose metatraffic and
+// user unicast ports have no such file is one that no live or dead participant used. Returns -1
+// when every id is marked (leave the choice to Fast DDS).
+int first_unused_participant_id(int domain, int max_id = 64,
+                                const std::string& shm_dir_prefix = "/dev/shm/fastrtps_");
+
 class DdsNode {
  public:
   explicit DdsNode(const DdsOptions& options);
@@ -81,9 +93,12 @@ class DdsNode {
       eprosima::fastdds::dds::Topic* t, TopicKind kind,
       eprosima::fastdds::dds::DataReaderListener* listener);
   const DdsOptions& options() const { return options_; }
+  // The RTPS participant id this node took (see first_unused_participant_id).
+  int participant_id() const { return participant_id_; }
 
  private:
   DdsOptions options_;
+  int participant_id_ = -1;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
