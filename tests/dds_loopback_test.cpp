@@ -139,6 +139,7 @@ TEST(DdsProfile, XmlProfileMatchesTheCodesTransports) {
     if (auto* u = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get())) {
       EXPECT_EQ(u->sendBufferSize, 4u * 1024 * 1024);
       EXPECT_EQ(u->receiveBufferSize, 4u * 1024 * 1024);
+      EXPECT_EQ(u->maxInitialPeersRange, 16u);
       ++udp;
     }
   }

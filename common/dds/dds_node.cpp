@@ -112,6 +112,8 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       udp->sendBufferSize = 4 * 1024 * 1024;
       udp->receiveBufferSize = 4 * 1024 * 1024;
+      // Static peers: ids 0..15 of each are tried (a restarted process may take a higher id).
+      udp->maxInitialPeersRange = 16;
       pqos.transport().user_transports.push_back(udp);
     }
   }

@@ -18,6 +18,9 @@
         <type>UDPv4</type>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
+        <!-- static peers (no multicast): participant ids 0..15 of each peer are tried, since a
+             process never reuses the ports a killed one left and may take a higher id -->
+        <maxInitialPeersRange>16</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
