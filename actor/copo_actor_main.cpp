@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
-    copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(dds);
+    copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(dds, "actor");
     o.partition = run_id;
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     const uint64_t digest = copo::learner::config_digest(c);  // as the learner computes it

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
-    const copo::dds::DdsOptions dds_options = copo::dds::resolve_dds_flags(dds);
+    const copo::dds::DdsOptions dds_options = copo::dds::resolve_dds_flags(dds, "learner");
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     // The digest is of the config file as the actors read it (before this process's overrides).
     const uint64_t digest = copo::learner::config_digest(c);
@@ -96,9 +96,9 @@ int main(int argc, char** argv) {
     o.partition = run_id;
     // Listeners must outlive the participant (declared first, destroyed last): the transport
     // thread may still deliver samples while the node shuts down.
-    // Back-pressure: a full queue leaves fragments in DDS, whose full history blocks the actors.
-    copo::dds::QueueReader<copo::wire::TrajectoryFragment> inbox(
-        32, copo::dds::Overflow::kBackPressure);
+    // Flow control is the actors' credit; a queue that fills anyway (actors that ignore it)
+    // drops its oldest fragments, counted and reported.
+    copo::dds::QueueReader<copo::wire::TrajectoryFragment> inbox(64);
     copo::learner::PeerMonitor peers(run_id, digest);
     copo::dds::DdsNode node(o);
     using eprosima::fastdds::dds::TypeSupport;

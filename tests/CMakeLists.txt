@@ -73,3 +73,7 @@ add_executable(copo_inject copo_inject.cpp)
 target_link_libraries(copo_inject PRIVATE copo_heartbeat CLI11::CLI11)
 add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# DDS Security: deploy/security/make_certs.sh, a secured run, intruders with no / foreign / actor
+# credentials.
+add_test(NAME secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(secure PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -4,6 +4,9 @@
 // inconsistent sizes, NaN / Inf, an LCF out of range, a missing bootstrap, a claimed huge length,
 // a really oversized sample, a version from the future, a negative actor id, and a valid fragment
 // replayed with the same sequence number. Prints, as JSON, what the learner should count.
+// `--probe SECONDS` instead tests what a peer can reach under DDS Security: for that long it
+// listens for policies and offers well-formed fragments (and with `--forge-policy` forged
+// policies), then prints what matched and what arrived.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -25,17 +28,24 @@ int main(int argc, char** argv) {
   CLI::App app{"Publishes malformed and forged fragments into a run (tests)"};
   std::string config_path, run_id;
   int copies = 2, oversize_transitions = 30000;
+  double probe_seconds = 0;
+  bool forge_policy = false;
+  std::string secure_role = "actor";
   copo::dds::DdsFlags dds;
   app.add_option("--config", config_path, "the run's experiment config")->required();
   app.add_option("--run-id", run_id, "the run's id (DDS partition)")->required();
   app.add_option("--copies", copies, "times each variant is sent")->check(CLI::Range(1, 1000));
   app.add_option("--oversize-transitions", oversize_transitions,
                  "transitions of the really oversized fragment");
+  app.add_option("--probe", probe_seconds, "probe for this many seconds instead of forging")
+      ->check(CLI::Range(0.1, 600.0));
+  app.add_flag("--forge-policy", forge_policy, "with --probe: also publish forged policies");
+  app.add_option("--secure-role", secure_role, "the identity used under --secure");
   copo::dds::add_dds_flags(app, dds);
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging("warn");
-    copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(dds);
+    copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(dds, secure_role);
     o.partition = run_id;
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     const uint64_t digest = copo::learner::config_digest(c);
@@ -59,6 +69,52 @@ int main(int argc, char** argv) {
         node.create_writer(node.topic(copo::dds::kFragmentTopic,
                                       TypeSupport(new copo::wire::TrajectoryFragmentPubSubType())),
                            copo::dds::TopicKind::kStream);
+    if (probe_seconds > 0) {
+      // What this peer can reach: policies read, fragment and policy readers matched.
+      eprosima::fastdds::dds::DataWriter* forger = nullptr;
+      std::string forger_state = "not tried";
+      if (forge_policy) {
+        try {
+          forger =
+              node.create_writer(node.topic(copo::dds::kPolicyTopic,
+                                            TypeSupport(new copo::wire::PolicyUpdatePubSubType())),
+                                 copo::dds::TopicKind::kLatest);
+          forger_state = "created";
+        } catch (const copo::dds::DdsError&) {
+          forger_state = "refused";
+        }
+      }
+      copo::wire::TrajectoryFragment f =
+          copo::learner::to_fragment(b, {run_id, 77, 0, 0, c.scene.scene, digest, 0xFEEDULL});
+      copo::wire::PolicyUpdate forged = copo::learner::to_policy_update(
+          policy, lcf, 999999, run_id, -1, c.scene.num_agents, digest);
+      long received = 0, written = 0;
+      int fragment_readers = 0, policy_readers = 0;
+      const auto end = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(probe_seconds));
+      uint64_t seq = 0;
+      while (std::chrono::steady_clock::now() < end) {
+        while (policies.pop(0ms)) ++received;
+        eprosima::fastdds::dds::PublicationMatchedStatus st;
+        writer->get_publication_matched_status(st);
+        fragment_readers = std::max(fragment_readers, st.current_count);
+        f.sequence_number(seq++);
+        if (st.current_count > 0 && writer->write(&f)) ++written;
+        if (forger) {
+          forger->get_publication_matched_status(st);
+          policy_readers = std::max(policy_readers, st.current_count);
+          forger->write(&forged);
+        }
+        std::this_thread::sleep_for(200ms);
+      }
+      std::printf(
+          "{\"policies_received\": %ld, \"fragment_readers_matched\": %d, "
+          "\"fragments_written\": %ld, \"policy_writer\": \"%s\", "
+          "\"policy_readers_matched\": %d}\n",
+          received, fragment_readers, written, forger_state.c_str(), policy_readers);
+      return 0;
+    }
     auto u = policies.pop(60s);  // the learner's current version makes the forgeries plausible
     if (!u) throw std::runtime_error("no policy from a learner of run " + run_id + " in 60 s");
     const uint64_t version = u->version();

@@ -80,6 +80,54 @@ TEST(DdsLoopback, FragmentsArriveReliablyInOrder) {
   EXPECT_GT(batch.size() * batch.obs_dim * 4, 500000);  // a realistic ~1 MB sample
 }
 
+// A queue far smaller than the stream: every sample is either delivered, in order, or counted as
+// dropped; the stream never stalls and the writer never blocks for good. (Leaving samples in the
+// DDS reader for back-pressure stalled this stream for good with Fast DDS 2.9.1, and taking on
+// the caller's thread deadlocked against the listener.)
+TEST(DdsLoopback, FullQueueDropsCountedAndNeverStalls) {
+  dds::QueueReader<wire::Heartbeat> inbox(4);
+  dds::DdsNode reader_node(options("full"));
+  dds::DdsNode writer_node(options("full"));
+  reader_node.create_reader(
+      reader_node.topic("copo_heartbeat", TypeSupport(new wire::HeartbeatPubSubType())),
+      dds::TopicKind::kStream, &inbox);
+  auto* writer = writer_node.create_writer(
+      writer_node.topic("copo_heartbeat", TypeSupport(new wire::HeartbeatPubSubType())),
+      dds::TopicKind::kStream);
+  ASSERT_TRUE(wait_matched(inbox, 1));
+  for (int i = 0; i < 100; ++i) {  // and the writer has matched the reader
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    writer->get_publication_matched_status(st);
+    if (st.current_count > 0) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  const int count = 3000;
+  std::atomic<bool> produced{false};
+  std::thread producer([&] {
+    for (int k = 0; k < count; ++k) {
+      wire::Heartbeat h;
+      h.policy_version(k);
+      dds::write_blocking(writer, &h, [] { return true; });
+    }
+    produced = true;
+  });
+  long got = 0;
+  int64_t last = -1;
+  while (got + inbox.dropped() < count) {
+    auto h = inbox.pop(10s);
+    if (!h) break;
+    EXPECT_GT(static_cast<int64_t>(h->policy_version()), last);
+    last = static_cast<int64_t>(h->policy_version());
+    ++got;
+    if (got % 8 == 0) std::this_thread::sleep_for(1ms);  // a consumer slower than the stream
+  }
+  EXPECT_EQ(got + inbox.dropped(), count)
+      << "stalled: " << got << " delivered, " << inbox.dropped() << " dropped";
+  if (got + inbox.dropped() < count) std::_Exit(1);  // a stalled writer cannot be torn down
+  producer.join();
+  EXPECT_TRUE(produced);
+}
+
 TEST(DdsLoopback, LateReaderGetsTheLatestPolicyOnly) {
   dds::DdsNode learner_node(options("policy"));
   auto* t = learner_node.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType()));

@@ -24,11 +24,16 @@ inline void add_dds_flags(CLI::App& app, DdsFlags& f) {
       ->delimiter(',');
   app.add_option("--dds-profile", f.options.profile_file,
                  "participant QoS from this XML profile (deploy/dds/copo_profiles.xml)");
+  app.add_option("--secure", f.options.secure_dir,
+                 "DDS Security: the directory deploy/security/make_certs.sh wrote (the same on "
+                 "every host); authenticated, access-controlled and encrypted");
 }
 
 // Applies --transport; throws DdsError naming the flag when it is not one of the choices.
-inline DdsOptions resolve_dds_flags(const DdsFlags& f) {
+// `role` picks the identity and permissions under --secure.
+inline DdsOptions resolve_dds_flags(const DdsFlags& f, const std::string& role) {
   DdsOptions o = f.options;
+  o.secure_role = role;
   if (f.transport == "shm,udp" || f.transport == "udp,shm") {
     o.shared_memory = o.udp = true;
   } else if (f.transport == "udp") {

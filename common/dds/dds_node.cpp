@@ -7,6 +7,8 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <climits>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <thread>
@@ -75,10 +77,12 @@ void parse_ipv4_endpoint(const std::string& text, const std::string& what, std::
   }
 }
 
-int first_unused_participant_id(int domain, int max_id, const std::string& shm_dir_prefix) {
+int first_unused_participant_id(int domain, int max_id, const std::string& shm_dir_prefix,
+                                const std::set<int>& skip) {
   // RTPS well-known ports (PB 7400, DG 250, PG 2, d1 10, d3 11).
   const int base = 7400 + 250 * domain;
   for (int id = 0; id < max_id; ++id) {
+    if (skip.count(id)) continue;
     const int meta = base + 10 + 2 * id, user = base + 11 + 2 * id;
     if (::access((shm_dir_prefix + "port" + std::to_string(meta)).c_str(), F_OK) != 0 &&
         ::access((shm_dir_prefix + "port" + std::to_string(user)).c_str(), F_OK) != 0)
@@ -86,6 +90,52 @@ int first_unused_participant_id(int domain, int max_id, const std::string& shm_d
   }
   return -1;
 }
+
+namespace {
+
+// Points the participant at the role's certificate, key and signed documents in `dir`; every
+// file is checked first so that a wrong directory or role is named here, not lost in Fast DDS.
+void add_security(const std::string& dir_in, const std::string& role,
+                  fdds::DomainParticipantQos& pqos) {
+  if (role != "learner" && role != "actor" && role != "monitor" && role != "bench")
+    throw DdsError("--secure: role '" + role + "' is not learner | actor | monitor | bench");
+  char resolved[PATH_MAX];
+  if (::realpath(dir_in.c_str(), resolved) == nullptr)
+    throw DdsError("--secure: no directory " + dir_in +
+                   " (create it with deploy/security/make_certs.sh " + dir_in + ")");
+  const std::string dir = resolved;
+  auto file = [&](const std::string& name) {
+    const std::string path = dir + "/" + name;
+    if (::access(path.c_str(), R_OK) != 0)
+      throw DdsError("--secure: cannot read " + path +
+                     " (deploy/security/make_certs.sh writes it)");
+    return "file://" + path;
+  };
+  auto& props = pqos.properties().properties();
+  auto set = [&](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca_cert.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(role + "_cert.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(role + "_key.pem"));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca_cert.pem"));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file("governance.smime"));
+  set("dds.sec.access.builtin.Access-Permissions.permissions",
+      file("permissions_" + role + ".smime"));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+// Participant ids of this process's live nodes (Fast DDS refuses a second one with the same id).
+std::mutex& ids_mu() {
+  static std::mutex mu;
+  return mu;
+}
+std::set<int>& ids_in_use() {
+  static std::set<int> ids;
+  return ids;
+}
+
+}  // namespace
 
 DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
   if (o.domain < 0 || o.domain > 101)
@@ -143,8 +193,10 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
     if (port > 0) loc.port = port;
     builtin.initialPeersList.push_back(loc);
   }
+  if (!o.secure_dir.empty()) add_security(o.secure_dir, o.secure_role, pqos);
   if (pqos.wire_protocol().participant_id < 0) {
-    const int id = first_unused_participant_id(o.domain);
+    std::lock_guard<std::mutex> lock(ids_mu());
+    const int id = first_unused_participant_id(o.domain, 64, "/dev/shm/fastrtps_", ids_in_use());
     if (id < 0)
       spdlog::warn(
           "DDS: every participant id of domain {} has shared-memory leftovers of killed "
@@ -152,11 +204,19 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
           "runs, or a restarted process may not be heard",
           o.domain, 7400 + 250 * o.domain + 10, 7400 + 250 * o.domain + 10 + 2 * 64 + 1);
     pqos.wire_protocol().participant_id = id;
+    if (id >= 0) ids_in_use().insert(id);  // reserved now: another thread may be creating one
   }
   participant_ = factory->create_participant(o.domain, pqos);
-  if (!participant_)
-    throw DdsError("DDS: cannot create a participant on domain " + std::to_string(o.domain));
-  participant_id_ = participant_->get_qos().wire_protocol().participant_id;
+  participant_id_ = pqos.wire_protocol().participant_id;
+  if (!participant_) {
+    std::lock_guard<std::mutex> lock(ids_mu());
+    ids_in_use().erase(participant_id_);
+    throw DdsError("DDS: cannot create a participant on domain " + std::to_string(o.domain) +
+                   (o.secure_dir.empty()
+                        ? std::string()
+                        : " with the security material in " + o.secure_dir + " (role " +
+                              o.secure_role + "; see the Fast DDS error above)"));
+  }
   spdlog::debug("DDS: participant id {} on domain {}", participant_id_, o.domain);
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
@@ -171,6 +231,10 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
 
 DdsNode::~DdsNode() {
   if (!participant_) return;
+  {
+    std::lock_guard<std::mutex> lock(ids_mu());
+    ids_in_use().erase(participant_id_);
+  }
   // Deleting every entity leaves no shared-memory files behind.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -226,7 +290,11 @@ fdds::DataWriter* DdsNode::create_writer(fdds::Topic* t, TopicKind kind) {
   // decides whether to keep waiting: back-pressure from a busy learner).
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 200 * 1000 * 1000);
   fdds::DataWriter* w = publisher_->create_datawriter(t, q);
-  if (!w) throw DdsError("DDS: cannot create a writer on " + t->get_name());
+  if (!w)
+    throw DdsError("DDS: cannot create a writer on " + t->get_name() +
+                   (options_.secure_dir.empty()
+                        ? std::string()
+                        : " (the permissions of role " + options_.secure_role + " may forbid it)"));
   return w;
 }
 
@@ -235,7 +303,11 @@ fdds::DataReader* DdsNode::create_reader(fdds::Topic* t, TopicKind kind,
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   topic_kind_qos(q, kind, options_.stream_depth);
   fdds::DataReader* r = subscriber_->create_datareader(t, q, listener);
-  if (!r) throw DdsError("DDS: cannot create a reader on " + t->get_name());
+  if (!r)
+    throw DdsError("DDS: cannot create a reader on " + t->get_name() +
+                   (options_.secure_dir.empty()
+                        ? std::string()
+                        : " (the permissions of role " + options_.secure_role + " may forbid it)"));
   return r;
 }
 

@@ -24,6 +24,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -50,6 +51,11 @@ struct DdsOptions {
   // settings; the options above still apply on top.
   std::string profile_file;
   std::string profile_name = "copo_participant";
+  // DDS Security: the directory deploy/security/make_certs.sh wrote, and this process's role
+  // there (learner | actor | monitor | bench). Authentication (PKI-DH), access control by the
+  // signed permissions of the role, AES-GCM encryption. Empty directory: no security.
+  std::string secure_dir;
+  std::string secure_role;
 };
 
 // Parses "a.b.c.d[:port]"; throws DdsError naming `what` when malformed.
@@ -72,10 +78,12 @@ void route_fastdds_log_to_spdlog();
 // it, ever: a learner restarted after kill -9 was never heard by the waiting actors (CI, under
 // load). Every port ever listened on or written to leaves a file /dev/shm/<shm_dir_prefix>port<N>
 // until `fastdds shm clean` or a reboot, so the first id in 0..max_id-1 whose metatraffic and
-// user unicast ports have no such file is one that no live or dead participant used. Returns -1
-// when every id is marked (leave the choice to Fast DDS).
+// user unicast ports have no such file is one that no live or dead participant used (ids in
+// `skip`, those of this process's other nodes, are passed over too: a UDP-only node leaves no
+// file). Returns -1 when every id is marked (leave the choice to Fast DDS).
 int first_unused_participant_id(int domain, int max_id = 64,
-                                const std::string& shm_dir_prefix = "/dev/shm/fastrtps_");
+                                const std::string& shm_dir_prefix = "/dev/shm/fastrtps_",
+                                const std::set<int>& skip = {});
 
 class DdsNode {
  public:
@@ -120,24 +128,32 @@ bool write_blocking(eprosima::fastdds::dds::DataWriter* writer, void* sample, Pr
   }
 }
 
-// What a QueueReader does when its queue is full.
-enum class Overflow {
-  kDropOldest,    // latest-value topics: only the newest sample matters (counted in dropped())
-  kBackPressure,  // stream topics: samples stay in the DDS reader, whose full history stops
-                  // acknowledging, so writers block; nothing is lost
-};
-
-// A reader that takes every sample into a bounded queue on the transport thread. It must outlive
-// the DdsNode whose reader it listens to (declare it before the node).
+// A reader that takes every sample into a bounded queue on the transport thread; when the queue
+// is full the oldest sample is dropped and counted (dropped()). Why not leave samples in the DDS
+// reader for back-pressure: with Fast DDS 2.9.1 a reliable KEEP_ALL stream whose reader history
+// has filled stalls for good once it is drained (writer full of unacknowledged samples, reader
+// empty; tests/dds_loopback_test.cpp FullQueueDropsCountedAndNeverStalls). Flow control is
+// the actors' sending credit (actor/send_credit.h), so an honest run never fills the queue.
+// It must outlive the DdsNode whose reader it listens to (declare it before the node).
 template <typename T>
 class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit QueueReader(size_t capacity, Overflow overflow = Overflow::kDropOldest)
-      : capacity_(capacity), overflow_(overflow) {}
+  explicit QueueReader(size_t capacity) : capacity_(capacity) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-    reader_ = reader;
-    drain(reader);
+    eprosima::fastdds::dds::SampleInfo info;
+    while (true) {
+      auto sample = std::make_unique<T>();
+      if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) break;
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mu_);
+      if (queue_.size() >= capacity_) {
+        queue_.pop_front();
+        ++dropped_;
+      }
+      queue_.push_back(std::move(sample));
+      cv_.notify_one();
+    }
   }
   void on_subscription_matched(
       eprosima::fastdds::dds::DataReader*,
@@ -146,21 +162,13 @@ class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
     matched_ = status.current_count;
   }
 
-  // Waits up to `timeout` for a sample; nullptr on time-out.
+  // Waits up to `timeout` for a sample; nullptr on time-out. Never touches the DDS reader (a take
+  // here would wait for the reader's lock, which Fast DDS holds while calling the listener).
   std::unique_ptr<T> pop(std::chrono::milliseconds timeout) {
-    std::unique_ptr<T> s;
-    bool refill = false;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return nullptr;
-      s = std::move(queue_.front());
-      queue_.pop_front();
-      refill = backlog_;
-      backlog_ = false;
-    }
-    // Samples left in the DDS reader while the queue was full: take them now (no new
-    // on_data_available comes for them).
-    if (refill && reader_) drain(reader_);
+    std::unique_lock<std::mutex> lock(mu_);
+    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return nullptr;
+    std::unique_ptr<T> s = std::move(queue_.front());
+    queue_.pop_front();
     return s;
   }
   long dropped() const {
@@ -177,38 +185,10 @@ class QueueReader : public eprosima::fastdds::dds::DataReaderListener {
   }
 
  private:
-  void drain(eprosima::fastdds::dds::DataReader* reader) {
-    std::lock_guard<std::mutex> taking(take_mu_);  // one taker at a time keeps the order
-    eprosima::fastdds::dds::SampleInfo info;
-    while (true) {
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        if (overflow_ == Overflow::kBackPressure && queue_.size() >= capacity_) {
-          backlog_ = true;
-          return;
-        }
-      }
-      auto sample = std::make_unique<T>();
-      if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) break;
-      if (!info.valid_data) continue;
-      std::lock_guard<std::mutex> lock(mu_);
-      if (queue_.size() >= capacity_) {
-        queue_.pop_front();
-        ++dropped_;
-      }
-      queue_.push_back(std::move(sample));
-      cv_.notify_one();
-    }
-  }
-
   size_t capacity_;
-  Overflow overflow_;
-  std::atomic<eprosima::fastdds::dds::DataReader*> reader_{nullptr};
-  std::mutex take_mu_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::unique_ptr<T>> queue_;
-  bool backlog_ = false;
   long dropped_ = 0;
   int matched_ = 0;
 };

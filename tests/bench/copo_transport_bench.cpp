@@ -70,7 +70,7 @@ int writer_matches(eprosima::fastdds::dds::DataWriter* w) {
 }
 
 copo::dds::DdsOptions node_options(const Args& a, const std::string& phase) {
-  copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(a.dds);
+  copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(a.dds, "bench");
   o.partition = "bench-" + phase;
   return o;
 }
@@ -159,6 +159,10 @@ std::vector<pid_t> spawn_senders(const Args& a, const std::string& phase, int co
                                      std::to_string(a.dds.options.domain),
                                      "--transport",
                                      a.dds.transport};
+    if (!a.dds.options.secure_dir.empty()) {
+      args.push_back("--secure");
+      args.push_back(a.dds.options.secure_dir);
+    }
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
     argv.push_back(nullptr);
@@ -205,7 +209,7 @@ struct Throughput {
 };
 
 Throughput measure_fragments(const Args& a) {
-  copo::dds::QueueReader<wire::TrajectoryFragment> inbox(32, copo::dds::Overflow::kBackPressure);
+  copo::dds::QueueReader<wire::TrajectoryFragment> inbox(256);
   Throughput t;
   {
     copo::dds::DdsNode node(node_options(a, "fragments"));
@@ -266,7 +270,7 @@ struct Latency {
 };
 
 Latency measure_weights(const Args& a) {
-  copo::dds::QueueReader<wire::Heartbeat> acks(64, copo::dds::Overflow::kBackPressure);
+  copo::dds::QueueReader<wire::Heartbeat> acks(64);
   Latency out;
   std::vector<double> ms;
   {
@@ -358,17 +362,17 @@ int main(int argc, char** argv) {
       std::printf(
           "{\"senders\": %d, \"fragments_per_sender\": %d, \"agents\": %d, \"fragment_length\": "
           "%d, "
-          "\"transport\": \"%s\", \"repeats\": %d, \"fragment_mb\": %.3f,\n"
+          "\"transport\": \"%s\", \"secure\": %s, \"repeats\": %d, \"fragment_mb\": %.3f,\n"
           " \"fragments\": {\"received\": %ld, \"mb_per_s\": %.1f, \"fragments_per_s\": %.1f},\n"
           " \"bare_dds\": {\"received\": %ld, \"mb_per_s\": %.1f, \"samples_per_s\": %.1f},\n"
           " \"ratio_to_bare\": %.3f,\n"
           " \"weights\": {\"actors\": 2, \"mb\": %.3f, \"rounds\": %d, \"round_trip_p50_ms\": "
           "%.3f, "
           "\"round_trip_p90_ms\": %.3f, \"round_trip_max_ms\": %.3f}}\n",
-          a.senders, a.fragments, a.agents, a.fragment_length, a.dds.transport.c_str(), a.repeats,
-          ours.sample_mb, ours.received, ours.mb_per_s, ours.fragments_per_s, bare.received,
-          bare.mb_per_s, bare.fragments_per_s, ratio, lat.mb, lat.rounds, lat.p50_ms, lat.p90_ms,
-          lat.max_ms);
+          a.senders, a.fragments, a.agents, a.fragment_length, a.dds.transport.c_str(),
+          a.dds.options.secure_dir.empty() ? "false" : "true", a.repeats, ours.sample_mb,
+          ours.received, ours.mb_per_s, ours.fragments_per_s, bare.received, bare.mb_per_s,
+          bare.fragments_per_s, ratio, lat.mb, lat.rounds, lat.p50_ms, lat.p90_ms, lat.max_ms);
     } else {
       std::printf("fragments (%.2f MB, %d senders): %.0f MB/s, %.1f fragments/s\n", ours.sample_mb,
                   a.senders, ours.mb_per_s, ours.fragments_per_s);
