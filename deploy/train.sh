@@ -5,17 +5,20 @@
 # checkpoint.bin, logs) under runs/. Ctrl-C stops everything; the learner writes its checkpoint.
 # Usage: deploy/train.sh [--scene S] [--algo A] [--actors N] [--steps N] [--config FILE]
 #          [--run-dir DIR] [--resume RUN_DIR] [--sync] [--max-policy-lag K] [--domain D]
-#          [--fragment-length N] [--scenes-per-actor N] [--seed N] [--set key=value ...]
+#          [--fragment-length N] [--scenes-per-actor N] [--seed N] [--secure DIR]
+#          [--set key=value ...]
 #   --scene      roundabout | intersection (default) | tollgate | bottleneck | parking_lot
 #   --algo       copo (default) | ipo | copo_fixed_lcf | mfpo | cl | ccppo
 #   --sync       max_policy_lag 0: strictly on-policy, reproducible from the seed
 #   --resume     continue RUN_DIR from its last checkpoint (same config, same run id)
+#   --secure     DDS Security with the material in DIR (made by deploy/security/make_certs.sh
+#                DIR when DIR does not exist yet): authenticated, access-controlled, encrypted
 #   --set        scene override (num_agents=20, ...) or top-level config field (seed=3, ...)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
-RESUME="" LAG=4 SCENES=1 EXTRA=()
+RESUME="" LAG=4 SCENES=1 EXTRA=() SECURE=()
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -33,7 +36,8 @@ while [ $# -gt 0 ]; do
     --max-policy-lag) need "$@"; LAG="$2"; shift 2 ;;
     --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
     --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --secure) need "$@"; SECURE=(--secure "$2"); shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -43,6 +47,9 @@ for v in "--actors:$ACTORS" "--fragment-length:$FRAGMENT" "--domain:$DOMAIN" "--
 done
 [ "$ACTORS" -ge 1 ] || { echo "train.sh: --actors must be at least 1" >&2; exit 2; }
 [ -x "$BUILD/learner/copo_learner" ] && [ -x "$BUILD/actor/copo_actor" ] || bash "$ROOT/deploy/build.sh"
+if [ ${#SECURE[@]} -gt 0 ] && [ ! -e "${SECURE[1]}" ]; then
+  bash "$ROOT/deploy/security/make_certs.sh" "${SECURE[1]}" >&2
+fi
 
 LEARNER_ARGS=()
 if [ -n "$RESUME" ]; then
@@ -81,7 +88,7 @@ open(dst, "w").write(text)
 PY
   CONFIG="$RUN_DIR/config.pbtxt"
 fi
-LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG")
+LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG" "${SECURE[@]}")
 [ "$LAG" -eq 0 ] && LEARNER_ARGS+=(--sync-actors "$ACTORS")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
 
@@ -98,7 +105,7 @@ LEARNER=$!
 PIDS+=("$LEARNER")
 for ((k = 0; k < ACTORS; k++)); do
   "$BUILD/actor/copo_actor" --config "$CONFIG" --actor-id "$k" --run-id "$RUN_ID" --domain "$DOMAIN" \
-    --fragment-length "$FRAGMENT" --scenes "$SCENES" --learner-timeout 60 >> "$RUN_DIR/actor$k.log" 2>&1 &
+    --fragment-length "$FRAGMENT" --scenes "$SCENES" --learner-timeout 60 "${SECURE[@]}" >> "$RUN_DIR/actor$k.log" 2>&1 &
   PIDS+=($!)
 done
 status=0

@@ -22,7 +22,10 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
     // 2.9.1 logs this when a discovery buffer sent to a port nobody reads is recycled, once per
     // new peer (eProsima/Fast-DDS#6206); our 64 MB segments are far above any sample.
-    if (entry.message.find("Buffer is being invalidated") != std::string::npos) {
+    // And under DDS Security, for every sample sent to a peer whose handshake has not finished
+    // (the sample waits and is resent): hundreds of lines per new peer.
+    if (entry.message.find("Buffer is being invalidated") != std::string::npos ||
+        entry.message.find("No key material yet") != std::string::npos) {
       spdlog::debug("[fastdds] {}", entry.message);
       return;
     }
