@@ -210,7 +210,12 @@ int main(int argc, char** argv) {
                                       std::chrono::duration<double>(Clock::now() - start).count());
       }
     }
-    spdlog::info("actor {} sent {} fragments, last policy version {}", actor_id, sequence, version);
+    // Sent means delivered: wait (bounded) until the learner has acknowledged every fragment.
+    const bool acked = writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) ==
+                       ReturnCode_t::RETCODE_OK;
+    spdlog::info("actor {} incarnation {:016x} sent {} fragments ({}), last policy version {}",
+                 actor_id, incarnation, sequence,
+                 acked ? "all acknowledged" : "not all acknowledged", version);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_actor: error: %s\n", e.what());
     return 2;

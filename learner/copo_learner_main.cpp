@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
       if (accounts.size() >= 4096 && !accounts.count(actor)) return nullptr;
       return &accounts[actor];
     };
-    long fragments = 0;
+    long fragments = 0, received = 0, unfinished = 0;
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     auto last_wait_log = start;
@@ -179,6 +179,7 @@ int main(int argc, char** argv) {
           }
           continue;
         }
+        ++received;
         const long actor = f->actor_id();
         const long current = trainer.iteration();
         Part p;
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
         parts.push_back(std::move(p));
       }
       if (copo::stop_requested()) {
+        unfinished = static_cast<long>(parts.size());
         if (!parts.empty())
           spdlog::info("{} fragments of an unfinished batch not trained on (stopped)",
                        parts.size());
@@ -241,6 +243,20 @@ int main(int argc, char** argv) {
       spdlog::info("actor {}: {} fragments trained on, {} rejected", actor, a.trained, a.rejected);
     if (inbox.dropped() > 0)
       spdlog::warn("{} fragments dropped: the learner's queue was full", inbox.dropped());
+    // Every fragment that reached this process, accounted for (tests/churn_test.sh checks it).
+    spdlog::info(
+        "fragment accounting: {} received = {} trained on + {} rejected + {} in an unfinished "
+        "batch; besides, {} dropped (queue full) and {} still queued at the end",
+        received, fragments, gate.total_rejected(), unfinished, inbox.dropped(), inbox.size());
+    if (received != fragments + gate.total_rejected() + unfinished)
+      spdlog::error("fragment accounting does not add up");
+    int shown = 0;
+    for (const auto& [sender, st] : gate.senders())
+      if (++shown <= 64)
+        spdlog::info("actor {} incarnation {:016x}: {} fragments received, {} sequence gaps",
+                     sender.first, sender.second, st.received, st.gaps);
+    if (shown > 64) spdlog::info("... and {} more senders", shown - 64);
+    spdlog::info("{} sequence gaps in all", gate.sequence_gaps());
     if (peers.foreign() > 0) spdlog::info("{} heartbeats of other runs ignored", peers.foreign());
     spdlog::info("policy parameter digest {:016x}",
                  copo::learner::parameter_digest(trainer.policy()));

@@ -38,14 +38,22 @@ std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_
         "sequence " + std::to_string(f.sequence_number()) + " after " + std::to_string(it->second);
     return "duplicate or replayed sequence number";
   }
+  // Skipped sequence numbers: fragments of this sender that never arrived (the first is 0).
+  const uint64_t expected = it == last_sequence_.end() ? 0 : it->second + 1;
+  const long skipped = static_cast<long>(f.sequence_number() - expected);
   if (it == last_sequence_.end()) {
     if (sender_order_.size() >= s_.max_senders) {  // bounded memory under a flood of senders
       last_sequence_.erase(sender_order_.front());
+      senders_.erase(sender_order_.front());
       sender_order_.pop_front();
     }
     sender_order_.push_back(sender);
   }
   last_sequence_[sender] = f.sequence_number();
+  SenderStats& st = senders_[sender];
+  ++st.received;
+  st.gaps += skipped;
+  gaps_ += skipped;
   const long version = static_cast<long>(f.policy_version());
   if (f.policy_version() > static_cast<uint64_t>(current_version))
     return "policy version from the future";

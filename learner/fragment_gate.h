@@ -40,10 +40,20 @@ class FragmentGate {
   const std::map<std::string, long>& rejected() const { return rejected_; }
   long total_rejected() const { return total_; }
   const std::string& last_detail() const { return detail_; }
+  // Per sender (actor id, incarnation) that reached the sequence check: fragments seen and
+  // sequence numbers skipped (lost in transit) between them. Bounded like the replay memory.
+  struct SenderStats {
+    long received = 0;
+    long gaps = 0;
+  };
+  const std::map<std::pair<long, uint64_t>, SenderStats>& senders() const { return senders_; }
+  long sequence_gaps() const { return gaps_; }
 
  private:
   GateSettings s_;
   std::map<std::pair<long, uint64_t>, uint64_t> last_sequence_;
+  std::map<std::pair<long, uint64_t>, SenderStats> senders_;
+  long gaps_ = 0;
   std::deque<std::pair<long, uint64_t>> sender_order_;
   std::map<std::string, long> rejected_;
   std::map<std::string, std::chrono::steady_clock::time_point> last_log_;

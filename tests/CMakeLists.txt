@@ -77,3 +77,9 @@ set_tests_properties(hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # credentials.
 add_test(NAME secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(secure PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# Actors restarting under a running learner, with full fragment accounting: 10 minutes (label
+# long, `ctest -L long -R churn`), and a 40 s version in the default run.
+add_test(NAME churn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/churn_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 600 60)
+set_tests_properties(churn PROPERTIES LABELS long TIMEOUT 900 RUN_SERIAL TRUE)
+add_test(NAME churn_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/churn_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 40 10)
+set_tests_properties(churn_short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
