@@ -21,6 +21,18 @@ add_compile_definitions(EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 if(COPO_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Sanitizers (CMakePresets.json "asan", "tsan"; deploy/sanitize.sh): "address,undefined" or
+# "thread". Every target is instrumented; the Debian libraries are not.
+set(COPO_SANITIZE "" CACHE STRING "address,undefined | thread (empty: none)")
+# libFuzzer builds (deploy/fuzz.sh, clang only): coverage instrumentation everywhere.
+option(COPO_FUZZ "Build tests/fuzz as libFuzzer targets (clang)" OFF)
+if(COPO_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(COPO_SANITIZE)
+  add_compile_options(-fsanitize=${COPO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${COPO_SANITIZE})
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)

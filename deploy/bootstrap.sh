@@ -15,6 +15,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev   # tests and benchmarks
   ffmpeg                          # copo_render --video: encodes the frames into an MP4
   iproute2                        # tests/multihost_test.sh: network namespaces as hosts
+  clang libclang-rt-14-dev        # deploy/fuzz.sh: libFuzzer targets (tests/fuzz)
 )
 
 missing=()

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The test command: installs, builds and runs every test with ctest.
+# The test command: installs, builds and runs every test with ctest, then fuzzes briefly.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 bash "$ROOT/deploy/build.sh"
 cd "$BUILD"
 ctest --output-on-failure -j"$(nproc)" -LE long
+# Then a short fuzzing run of every libFuzzer target from the committed corpus (clang build).
+bash "$ROOT/deploy/fuzz.sh" --seconds 15

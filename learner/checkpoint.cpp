@@ -81,7 +81,10 @@ proto::Checkpoint read_checkpoint_file(const std::string& path) {
   if (!in) throw CheckpointError(path + ": cannot open the checkpoint");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string file = ss.str();
+  return parse_checkpoint_bytes(ss.str(), path);
+}
+
+proto::Checkpoint parse_checkpoint_bytes(const std::string& file, const std::string& path) {
   if (file.size() < 24)
     throw CheckpointError(path + ": truncated checkpoint (" + std::to_string(file.size()) +
                           " bytes)");

@@ -26,5 +26,7 @@ void write_checkpoint_file(const std::string& path, const proto::Checkpoint& ckp
 // Throws CheckpointError naming the path and what is wrong (missing, truncated, bad magic,
 // wrong version, checksum mismatch, unparsable).
 proto::Checkpoint read_checkpoint_file(const std::string& path);
+// The same checks on a file's bytes; `name` goes into the messages.
+proto::Checkpoint parse_checkpoint_bytes(const std::string& file, const std::string& name);
 
 }  // namespace copo::learner

@@ -83,3 +83,19 @@ add_test(NAME churn COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/churn_test.sh ${PRO
 set_tests_properties(churn PROPERTIES LABELS long TIMEOUT 900 RUN_SERIAL TRUE)
 add_test(NAME churn_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/churn_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 40 10)
 set_tests_properties(churn_short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Fuzz targets (tests/fuzz): a DDS fragment's bytes, experiment config text, checkpoint bytes.
+# Built with clang and COPO_FUZZ=ON they are libFuzzer binaries (deploy/fuzz.sh runs them);
+# otherwise a small driver replays the committed corpus through them (tests fuzz_corpus_*).
+foreach(t fragment config checkpoint)
+  add_executable(copo_fuzz_${t} fuzz/fuzz_${t}.cpp)
+  target_link_libraries(copo_fuzz_${t} PRIVATE copo_wire)
+  if(COPO_FUZZ)
+    target_link_options(copo_fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_sources(copo_fuzz_${t} PRIVATE fuzz/replay_main.cpp)
+    add_test(NAME fuzz_corpus_${t} COMMAND copo_fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
+  endif()
+endforeach()
+add_executable(copo_fuzz_seeds fuzz/make_seeds.cpp)
+target_link_libraries(copo_fuzz_seeds PRIVATE copo_wire)

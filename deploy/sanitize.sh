@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Builds with a sanitizer and runs the tests under it (not part of .ci/run: the instrumented
+# build and run take longer than CI allows beside the normal build; run it before a release).
+#   deploy/sanitize.sh asan   AddressSanitizer + UndefinedBehaviorSanitizer, every test but the
+#                             long ones, in build-asan/
+#   deploy/sanitize.sh tsan   ThreadSanitizer on the threaded parts (DDS queues, heartbeats,
+#                             sending credit, learner + actors, faults, churn), in build-tsan/
+# Suppressions (deploy/sanitizers/*.supp) name only findings inside the Debian libraries.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+KIND="${1:-}"
+case "$KIND" in
+  asan|tsan) ;;
+  *) echo "usage: deploy/sanitize.sh asan|tsan" >&2; exit 2 ;;
+esac
+bash "$ROOT/deploy/bootstrap.sh"
+cd "$ROOT"
+cmake --preset "$KIND" > /dev/null
+cmake --build --preset "$KIND" -j"$(nproc)"
+ctest --preset "$KIND" --output-on-failure
