@@ -3,8 +3,8 @@
 # build and run take longer than CI allows beside the normal build; run it before a release).
 #   deploy/sanitize.sh asan   AddressSanitizer + UndefinedBehaviorSanitizer, every test but the
 #                             long ones, in build-asan/
-#   deploy/sanitize.sh tsan   ThreadSanitizer on the threaded parts (DDS queues, heartbeats,
-#                             sending credit, learner + actors, faults, churn), in build-tsan/
+#   deploy/sanitize.sh tsan   ThreadSanitizer on the unit tests of our threads (DDS queues and
+#                             listeners, heartbeats, sending credit), in build-tsan/
 # Suppressions (deploy/sanitizers/*.supp) name only findings inside the Debian libraries.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,5 +16,9 @@ esac
 bash "$ROOT/deploy/bootstrap.sh"
 cd "$ROOT"
 cmake --preset "$KIND" > /dev/null
-cmake --build --preset "$KIND" -j"$(nproc)"
+if [ "$KIND" = tsan ]; then  # only what the tsan test preset runs
+  cmake --build --preset tsan -j"$(nproc)" --target copo_dds_tests copo_learner_tests
+else
+  cmake --build --preset "$KIND" -j"$(nproc)"
+fi
 ctest --preset "$KIND" --output-on-failure

@@ -47,6 +47,13 @@ void route_fastdds_log_to_spdlog() {
     fdds::Log::ClearConsumers();
     fdds::Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
     fdds::Log::SetVerbosity(fdds::Log::Kind::Warning);
+    // Fast DDS's logging thread calls spdlog: stop it at exit before spdlog's loggers are
+    // destroyed (registered after spdlog's registry exists, so it runs first; a race TSan saw).
+    spdlog::default_logger();
+    std::atexit([] {
+      fdds::Log::Flush();
+      fdds::Log::KillThread();
+    });
   });
 }
 

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # A learner slower than its actors: N actors (default 8) on this machine feed one learner for
-# D seconds. Memory must stay bounded (back-pressure: the learner's queue holds at most 32
-# fragments, the DDS histories 16 per writer, the writers block). Prints one JSON line: the
-# learner's peak RSS, its RSS over time, iterations, fragments trained and rejected, policy lag.
+# D seconds. Memory must stay bounded (the actors' sending credit; the learner's queue holds at
+# most 64 fragments and drops the oldest, counted; the DDS histories hold 16 per writer). Prints
+# one JSON line: the learner's peak RSS, its RSS over time, iterations, fragments trained,
+# rejected and dropped, policy lag.
 # Usage: tests/bench/overload.sh [--actors N] [--seconds D] [--run-ahead R] [--config FILE]
-#   --run-ahead 0 turns the actors' sending credit off: back-pressure alone bounds memory.
+#   --run-ahead 0 turns the actors' sending credit off: the bounded queue alone bounds memory.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
@@ -47,4 +48,5 @@ trained=$(tail -1 "$csv" | awk -F, '{ print $25 }')
 rejected=$(tail -1 "$csv" | awk -F, '{ print $26 }')
 maxlag=$(tail -n +2 "$csv" | awk -F, 'BEGIN { m = 0 } { if ($28 > m) m = $28 } END { print m }')
 samples=$(IFS=,; echo "${rss[*]}")
-echo "{\"actors\": $ACTORS, \"seconds\": $SECONDS_RUN, \"run_ahead\": $RUN_AHEAD, \"learner_peak_rss_mb\": $peak, \"iterations\": $iters, \"fragments_trained\": ${trained:-0}, \"rejected\": ${rejected:-0}, \"max_mean_policy_lag\": $maxlag, \"learner_rss_mb_per_s\": [$samples]}"
+dropped=$(sed -n 's/.* \([0-9]*\) dropped (queue full).*/\1/p' "$TMP/learner.log" | tail -1)
+echo "{\"actors\": $ACTORS, \"seconds\": $SECONDS_RUN, \"run_ahead\": $RUN_AHEAD, \"learner_peak_rss_mb\": $peak, \"iterations\": $iters, \"fragments_trained\": ${trained:-0}, \"rejected\": ${rejected:-0}, \"dropped\": ${dropped:-0}, \"max_mean_policy_lag\": $maxlag, \"learner_rss_mb_per_s\": [$samples]}"
