@@ -196,7 +196,8 @@ int main(int argc, char** argv) {
       col.collect(policy, lcf, b);
       copo::wire::TrajectoryFragment f = copo::learner::to_fragment(
           b, {run_id, actor_id, sequence, version, c.scene.scene, digest, incarnation});
-      // Blocks while the learner's queue is full (back-pressure), not past a stop or its silence.
+      // Blocks while the DDS history is full of unacknowledged samples (a learner that is slow to
+      // take them), not past a stop or its silence.
       const bool sent = copo::dds::write_blocking(writer, &f, [&] {
         return !copo::stop_requested() && peers.alive(copo::wire::LEARNER, silence) > 0 &&
                !peers.learner_finished();
