@@ -32,25 +32,24 @@ std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_
   }
   // Replays: every (actor, incarnation) sends increasing sequence numbers.
   const std::pair<long, uint64_t> sender{f.actor_id(), f.incarnation()};
-  auto it = last_sequence_.find(sender);
-  if (it != last_sequence_.end() && f.sequence_number() <= it->second) {
-    detail_ =
-        "sequence " + std::to_string(f.sequence_number()) + " after " + std::to_string(it->second);
+  auto it = senders_.find(sender);
+  if (it != senders_.end() && f.sequence_number() <= it->second.last) {
+    detail_ = "sequence " + std::to_string(f.sequence_number()) + " after " +
+              std::to_string(it->second.last);
     return "duplicate or replayed sequence number";
   }
   // Skipped sequence numbers: fragments of this sender that never arrived (the first is 0).
-  const uint64_t expected = it == last_sequence_.end() ? 0 : it->second + 1;
+  const uint64_t expected = it == senders_.end() ? 0 : it->second.last + 1;
   const long skipped = static_cast<long>(f.sequence_number() - expected);
-  if (it == last_sequence_.end()) {
+  if (it == senders_.end()) {
     if (sender_order_.size() >= s_.max_senders) {  // bounded memory under a flood of senders
-      last_sequence_.erase(sender_order_.front());
       senders_.erase(sender_order_.front());
       sender_order_.pop_front();
     }
     sender_order_.push_back(sender);
   }
-  last_sequence_[sender] = f.sequence_number();
   SenderStats& st = senders_[sender];
+  st.last = f.sequence_number();
   ++st.received;
   st.gaps += skipped;
   gaps_ += skipped;

@@ -40,9 +40,11 @@ class FragmentGate {
   const std::map<std::string, long>& rejected() const { return rejected_; }
   long total_rejected() const { return total_; }
   const std::string& last_detail() const { return detail_; }
-  // Per sender (actor id, incarnation) that reached the sequence check: fragments seen and
-  // sequence numbers skipped (lost in transit) between them. Bounded like the replay memory.
+  // Per sender (actor id, incarnation) that reached the sequence check: the last sequence number
+  // (replay check), fragments seen and sequence numbers skipped (lost in transit) between them.
+  // Bounded: at most max_senders are remembered.
   struct SenderStats {
+    uint64_t last = 0;
     long received = 0;
     long gaps = 0;
   };
@@ -51,7 +53,6 @@ class FragmentGate {
 
  private:
   GateSettings s_;
-  std::map<std::pair<long, uint64_t>, uint64_t> last_sequence_;
   std::map<std::pair<long, uint64_t>, SenderStats> senders_;
   long gaps_ = 0;
   std::deque<std::pair<long, uint64_t>> sender_order_;

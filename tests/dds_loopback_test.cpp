@@ -195,13 +195,9 @@ TEST(DdsProfile, XmlProfileMatchesTheCodesTransports) {
   EXPECT_EQ(udp, 1);
 }
 
-// A participant configured from the XML profile talks to one configured in code.
-TEST(DdsProfile, ProfileNodeTalksToCodeNode) {
-  dds::QueueReader<wire::PolicyUpdate> inbox(4);
-  dds::DdsOptions from_xml = options("xml");
-  from_xml.profile_file = COPO_SOURCE_DIR "/deploy/dds/copo_profiles.xml";
-  dds::DdsNode reader_node(from_xml);
-  dds::DdsNode writer_node(options("xml"));
+// A policy written on `writer_node` arrives at `inbox`, read on `reader_node`.
+void expect_policy_delivered(dds::DdsNode& writer_node, dds::DdsNode& reader_node,
+                             dds::QueueReader<wire::PolicyUpdate>& inbox, uint64_t version) {
   reader_node.create_reader(
       reader_node.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
       dds::TopicKind::kLatest, &inbox);
@@ -209,11 +205,21 @@ TEST(DdsProfile, ProfileNodeTalksToCodeNode) {
       writer_node.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
       dds::TopicKind::kLatest);
   wire::PolicyUpdate u;
-  u.version(7);
+  u.version(version);
   ASSERT_TRUE(dds::write_with_retry(w, &u));
   auto got = inbox.pop(10s);
   ASSERT_NE(got, nullptr);
-  EXPECT_EQ(got->version(), 7u);
+  EXPECT_EQ(got->version(), version);
+}
+
+// A participant configured from the XML profile talks to one configured in code.
+TEST(DdsProfile, ProfileNodeTalksToCodeNode) {
+  dds::QueueReader<wire::PolicyUpdate> inbox(4);
+  dds::DdsOptions from_xml = options("xml");
+  from_xml.profile_file = COPO_SOURCE_DIR "/deploy/dds/copo_profiles.xml";
+  dds::DdsNode reader_node(from_xml);
+  dds::DdsNode writer_node(options("xml"));
+  expect_policy_delivered(writer_node, reader_node, inbox, 7);
 }
 
 TEST(DdsOptions, BadEndpointsAndProfilesAreRefusedByName) {
@@ -278,17 +284,7 @@ TEST(DdsParticipantIds, PortsLeftByKilledProcessesAreSkipped) {
     dds::DdsNode a(o), b(o);
     EXPECT_GT(a.participant_id(), first);
     EXPECT_GT(b.participant_id(), a.participant_id());
-    b.create_reader(b.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
-                    dds::TopicKind::kLatest, &inbox);
-    auto* w =
-        a.create_writer(a.topic("copo_policy", TypeSupport(new wire::PolicyUpdatePubSubType())),
-                        dds::TopicKind::kLatest);
-    wire::PolicyUpdate u;
-    u.version(3);
-    ASSERT_TRUE(dds::write_with_retry(w, &u));
-    auto got = inbox.pop(10s);
-    ASSERT_NE(got, nullptr);
-    EXPECT_EQ(got->version(), 3u);
+    expect_policy_delivered(a, b, inbox, 3);
   }
   std::remove(leftover.c_str());
 }
