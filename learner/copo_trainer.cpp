@@ -297,6 +297,8 @@ IterationStats CopoTrainer::update(const Batch& b) {
 double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
                                const Vec<float>& adv_i, const Vec<float>& adv_n,
                                const Vec<float>& adv_g_std, double m, double s_d) {
+  if (config_.per_sample_lcf_gradient())
+    return update_lcf_per_sample(b, old_policy, adv_i, adv_n, adv_g_std, s_d);
   const int n = b.size();
   const double s =
       lcf_meta_scale<float>(old_policy, policy_, b.obs, b.actions, b.logp, adv_g_std, config_.clip);
@@ -321,6 +323,54 @@ double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
     }
   }
   return s;
+}
+
+double CopoTrainer::update_lcf_per_sample(const Batch& b, const nn::Mlp<float>& old_policy,
+                                          const Vec<float>& adv_i, const Vec<float>& adv_n,
+                                          const Vec<float>& adv_g_std, double s_d) {
+  const int n = b.size();
+  const std::vector<float> g1 =
+      surrogate_gradient<float>(policy_, b.obs, b.actions, b.logp, adv_g_std, config_.clip);
+  // Each sample's dA_hat/dmu and dA_hat/dsigma at the LCF its agent actually drew, u = mu + sigma
+  // eps (the policy was updated with that u's angle).
+  const double mu = lcf_.mean(), sigma = lcf_.stddev(), half_pi = 0.5 * kPi;
+  const double denom = std::max(1e-4, s_d);
+  Vec<float> d_mu(n), d_sigma(n);
+  for (int i = 0; i < n; ++i) {
+    const double phi = LcfDistribution::angle(b.lcf(i));
+    const double d_u = (-std::sin(phi) * adv_i(i) + std::cos(phi) * adv_n(i)) / denom * half_pi;
+    d_mu(i) = static_cast<float>(d_u);
+    d_sigma(i) = static_cast<float>(d_u * (b.lcf(i) - mu) / sigma);
+  }
+  // One estimate per minibatch (their weighted gradients do not change between epochs), then
+  // lcf_epochs passes of Adam ascent steps over them.
+  std::vector<int> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  shuffle(idx, rng_);
+  std::vector<std::pair<double, double>> grads;
+  double mean_d_mu = 0.0;
+  for (size_t begin = 0; begin < idx.size(); begin += config_.minibatch) {
+    const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
+    const auto [g_mu, g_sigma] = per_sample_lcf_gradient<float>(
+        g1, old_policy, gather_cols(b.obs, idx, begin, end),
+        gather_cols(b.actions, idx, begin, end), gather(d_mu, idx, begin, end),
+        gather(d_sigma, idx, begin, end));
+    grads.emplace_back(g_mu * lcf_.dmean_dp(), g_sigma * lcf_.dstd_dq());
+    mean_d_mu += g_mu;
+  }
+  std::vector<int> order(grads.size());
+  std::iota(order.begin(), order.end(), 0);
+  for (int epoch = 0; epoch < config_.lcf_epochs; ++epoch) {
+    shuffle(order, rng_);
+    for (int k : order) {
+      std::vector<double> params = {lcf_.p, lcf_.q}, g = {-grads[k].first, -grads[k].second};
+      lcf_adam_.step(params, g);
+      lcf_.p = params[0];
+      lcf_.q = params[1];
+    }
+  }
+  // Logged as lcf_s: the batch's estimate of dJ_G/dmu (per unit step size).
+  return grads.empty() ? 0.0 : mean_d_mu / static_cast<double>(grads.size());
 }
 
 }  // namespace copo::learner

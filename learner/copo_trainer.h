@@ -86,6 +86,9 @@ class CopoTrainer {
   void predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]);
   double update_lcf(const Batch& b, const nn::Mlp<float>& old_policy, const Vec<float>& adv_i,
                     const Vec<float>& adv_n, const Vec<float>& adv_g_std, double m, double s_d);
+  double update_lcf_per_sample(const Batch& b, const nn::Mlp<float>& old_policy,
+                               const Vec<float>& adv_i, const Vec<float>& adv_n,
+                               const Vec<float>& adv_g_std, double s_d);
 
   TrainConfig config_;
   std::unique_ptr<RolloutCollector> collector_;

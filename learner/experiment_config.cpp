@@ -30,7 +30,8 @@
   X(lcf_lr) \
   X(lcf_epochs) \
   X(lcf_init_degrees) \
-  X(lcf_init_std)
+  X(lcf_init_std) \
+  X(lcf_gradient)
 // clang-format on
 
 namespace copo::learner {

@@ -38,6 +38,10 @@ struct TrainConfig {
   int lcf_epochs = 5;
   double lcf_init_degrees = 0.0;  // initial mean angle (and the fixed one for kCopoFixedLcf)
   double lcf_init_std = 0.1;
+  // The LCF meta-gradient: "product_of_means" (copo.md, Eq. 11 as the authors' code computes it)
+  // or "per_sample" (learner/lcf_update.h says how they differ).
+  std::string lcf_gradient = "product_of_means";
+  bool per_sample_lcf_gradient() const { return lcf_gradient == "per_sample"; }
 
   double mean_field_radius = 10.0;  // MFPO neighbours
   double concat_radius = 40.0;      // CCPPO neighbours

@@ -229,5 +229,101 @@ TEST(LcfMetaGradient, MatchesFiniteDifferenceOfTheFirstOrderObjective) {
   }
 }
 
+// The per-sample meta-gradient on a problem where samples differ (observations and actions drawn
+// at random): the finite-difference derivative of J_G(theta_old + alpha grad_theta
+// mean[A_hat_j(mu, sigma) log pi_old(a_j | o_j)]) in mu and sigma must equal alpha times
+// per_sample_lcf_gradient (the chain rule, exact), while the product of means misses it.
+TEST(LcfMetaGradient, PerSampleMatchesFiniteDifferenceWhereSamplesDiffer) {
+  Rng rng(5);
+  const int obs_dim = 3, n = 24;
+  nn::Mlp<double> old_policy({obs_dim, 8, 4});
+  old_policy.init_normc(rng, 1.0, 0.3);
+  const Mat<double> obs = Mat<double>::Random(obs_dim, n);
+  const Mat<double> actions = Mat<double>::Random(2, n);
+  typename nn::Mlp<double>::Workspace ws;
+  const Vec<double> logp_b = gaussian_log_prob<double>(old_policy.forward(obs, ws), actions);
+  Vec<double> adv_i(n), adv_n(n), adv_g(n), eps(n);
+  for (int j = 0; j < n; ++j) {
+    adv_i(j) = rng.normal();
+    adv_n(j) = rng.normal() + 0.5;
+    adv_g(j) = rng.normal();
+    eps(j) = rng.normal();
+  }
+  const double m = 0.3, s_d = 1.7, alpha = 1e-2, half_pi = 0.5 * kPi;
+  auto a_hat = [&](double mu, double sigma) {
+    Vec<double> a(n);
+    for (int j = 0; j < n; ++j) {
+      const double x = (mu + sigma * eps(j)) * half_pi;
+      a(j) = (std::cos(x) * adv_i(j) + std::sin(x) * adv_n(j) - m) / s_d;
+    }
+    return a;
+  };
+  auto policy_after = [&](double mu, double sigma) {
+    const std::vector<double> step =
+        weighted_log_prob_gradient<double>(old_policy, obs, actions, a_hat(mu, sigma));
+    nn::Mlp<double> p = old_policy;
+    for (size_t i = 0; i < p.num_params(); ++i) p.params()[i] += alpha * step[i];
+    return p;
+  };
+  auto global_objective = [&](const nn::Mlp<double>& p) {
+    Mat<double> unused;
+    typename nn::Mlp<double>::Workspace w;
+    return -ppo_policy_loss<double>(p.forward(obs, w), p.forward(obs, w), actions, logp_b, adv_g,
+                                    0.3, 0.0, unused)
+                .loss;
+  };
+  for (double mu : {0.0, 0.4}) {
+    const double sigma = 0.2, h = 1e-5;
+    Vec<double> d_mu(n), d_sigma(n);
+    for (int j = 0; j < n; ++j) {
+      const double x = (mu + sigma * eps(j)) * half_pi;
+      d_mu(j) = (-std::sin(x) * adv_i(j) + std::cos(x) * adv_n(j)) / s_d * half_pi;
+      d_sigma(j) = d_mu(j) * eps(j);
+    }
+    const nn::Mlp<double> new_policy = policy_after(mu, sigma);
+    const std::vector<double> g1 =
+        surrogate_gradient<double>(new_policy, obs, actions, logp_b, adv_g, 0.3);
+    const auto [g_mu, g_sigma] =
+        per_sample_lcf_gradient<double>(g1, old_policy, obs, actions, d_mu, d_sigma);
+    const double fd_mu = (global_objective(policy_after(mu + h, sigma)) -
+                          global_objective(policy_after(mu - h, sigma))) /
+                         (2 * h);
+    const double fd_sigma = (global_objective(policy_after(mu, sigma + h)) -
+                             global_objective(policy_after(mu, sigma - h))) /
+                            (2 * h);
+    ASSERT_GT(std::abs(fd_mu), 1e-6);
+    EXPECT_NEAR(alpha * g_mu, fd_mu, 1e-4 * std::abs(fd_mu)) << "mu = " << mu;
+    EXPECT_NEAR(alpha * g_sigma, fd_sigma, 1e-4 * std::abs(fd_sigma) + 1e-12) << "mu = " << mu;
+    // The product of means, s * d mean(A_hat)/dmu, is off here by over a fifth (about
+    // 30 % at both points).
+    const double s =
+        lcf_meta_scale<double>(old_policy, new_policy, obs, actions, logp_b, adv_g, 0.3);
+    EXPECT_GT(std::abs(alpha * s * d_mu.mean() - fd_mu), 0.2 * std::abs(fd_mu)) << "mu = " << mu;
+  }
+}
+
+// The per-sample option trains: the LCF moves, stays finite, and lcf_s reports its estimate.
+TEST(CopoTrainer, PerSampleLcfGradientUpdatesTheLcf) {
+  TrainConfig c;
+  c.scene.scene = "intersection";
+  c.scene.num_agents = 6;
+  c.scene = sim::resolve_scene_config(c.scene);
+  c.algorithm = Algorithm::kCopo;
+  c.env_steps_per_batch = 120;
+  c.hidden = 32;
+  c.minibatch = 64;
+  c.sgd_epochs = 2;
+  c.lcf_gradient = "per_sample";
+  CopoTrainer trainer(c);
+  const double p0 = trainer.lcf().p, q0 = trainer.lcf().q;
+  for (int it = 0; it < 3; ++it) {
+    const IterationStats s = trainer.train_iteration();
+    EXPECT_TRUE(std::isfinite(s.lcf_s));
+    EXPECT_TRUE(std::isfinite(s.lcf_mean_deg) && std::isfinite(s.lcf_std_deg));
+  }
+  EXPECT_NE(trainer.lcf().p, p0);
+  EXPECT_NE(trainer.lcf().q, q0);
+}
+
 }  // namespace
 }  // namespace copo::learner

@@ -64,6 +64,9 @@ TEST(ExperimentConfig, ErrorsNameFileLineAndField) {
   EXPECT_NE(error_of("preset: \"fast\" scene { name: \"roundabout\" } algorithm: \"copo\"")
                 .find("preset"),
             std::string::npos);
+  const std::string g =
+      error_of("scene { name: \"roundabout\" }\nalgorithm: \"copo\"\nlcf_gradient: \"exact\"\n");
+  EXPECT_NE(g.find("x.pbtxt:3: lcf_gradient"), std::string::npos) << g;
   EXPECT_THROW(load_experiment_file("/nonexistent/x.pbtxt"), ConfigError);
 }
 
