@@ -23,12 +23,13 @@ std::vector<S> weighted_log_prob_gradient(nn::Mlp<S> policy, const Mat<S>& obs,
   const int n = static_cast<int>(obs.cols()), a_dim = static_cast<int>(actions.rows());
   Mat<S> d(out.rows(), n);
   for (int j = 0; j < n; ++j) {
-    const S w = (weights.size() == 0 ? S(1) : weights(j)) / S(n);
+    // w = 1 keeps the unweighted gradient bit for bit what it was before weights existed.
+    const S w = weights.size() == 0 ? S(1) : weights(j);
     for (int k = 0; k < a_dim; ++k) {
       const S inv_var = std::exp(S(-2) * out(a_dim + k, j));
       const S diff = actions(k, j) - out(k, j);
-      d(k, j) = w * diff * inv_var;
-      d(a_dim + k, j) = w * (diff * diff * inv_var - S(1));
+      d(k, j) = w * diff * inv_var / S(n);
+      d(a_dim + k, j) = w * (diff * diff * inv_var - S(1)) / S(n);
     }
   }
   policy.backward(d, ws);
