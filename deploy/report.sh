@@ -34,19 +34,16 @@ for d in "$RUNS"/*_s[0-9]*; do
   done
 done
 [ ${#GROUP[@]} -gt 0 ] || { echo "report.sh: no runs named SCENE_ALGO_sSEED with progress in $RUNS" >&2; exit 2; }
-label() { case "$1" in copo) echo CoPO ;; ipo) echo IPO ;; mfpo) echo MFPO ;; cl) echo CL ;; ccppo) echo CCPPO ;; *) echo "$1" ;; esac; }
+label() { case "$1" in copo) echo CoPO ;; ipo) echo IPO ;; mfpo) echo MFPO ;; cl) echo CL ;; ccppo) echo CCPPO ;; copo_per_sample) echo "CoPO per-sample" ;; *) echo "$1" ;; esac; }
 EVAL="$OUT/evaluation.csv"
 rm -f "$EVAL"
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
 for scene in $scenes; do
-  curves=()
+  curves=() lcf_curves=()
   for key in $(printf '%s\n' "${!GROUP[@]}" | grep "^$scene " | cut -d' ' -f2 | sort); do
     curves+=("$(label "$key")=${GROUP["$scene $key"]}")
     first="${GROUP["$scene $key"]%%,*}"
-    if [ "$key" = copo ]; then
-      "$BUILD/learner/copo_plot" --out "$OUT/${scene}_lcf.png" --column lcf_mean_deg --band-column lcf_std_deg \
-        --title "$scene: LCF mean and std (degrees), CoPO" --ylabel "LCF (deg)" "CoPO=$first"
-    fi
+    case "$key" in copo|copo_*) [ "$key" = copo_fixed_lcf ] || lcf_curves+=("$(label "$key")=$first") ;; esac
     IFS=, read -ra dirs <<< "${GROUP["$scene $key"]}"
     for d in "${dirs[@]}"; do
       [ -f "$d/checkpoint.bin" ] || continue
@@ -56,6 +53,10 @@ for scene in $scenes; do
         --idm-fractions "$FRACTIONS" --label "$(label "$key")" --csv "$EVAL" "${extra[@]}"
     done
   done
+  if [ ${#lcf_curves[@]} -gt 0 ]; then
+    "$BUILD/learner/copo_plot" --out "$OUT/${scene}_lcf.png" --column lcf_mean_deg --band-column lcf_std_deg \
+      --title "$scene: LCF mean and std (degrees)" --ylabel "LCF (deg)" "${lcf_curves[@]}"
+  fi
   "$BUILD/learner/copo_plot" --out "$OUT/${scene}_success.png" --title "$scene: training success rate" \
     --ylabel "success rate" "${curves[@]}"
 done
