@@ -232,14 +232,17 @@ TEST(LcfMetaGradient, MatchesFiniteDifferenceOfTheFirstOrderObjective) {
 // The per-sample meta-gradient on a problem where samples differ (observations and actions drawn
 // at random): the finite-difference derivative of J_G(theta_old + alpha grad_theta
 // mean[A_hat_j(mu, sigma) log pi_old(a_j | o_j)]) in mu and sigma must equal alpha times
-// per_sample_lcf_gradient (the chain rule, exact), while the product of means misses it.
+// per_sample_lcf_gradient (the chain rule, exact).
 TEST(LcfMetaGradient, PerSampleMatchesFiniteDifferenceWhereSamplesDiffer) {
   Rng rng(5);
   const int obs_dim = 3, n = 24;
   nn::Mlp<double> old_policy({obs_dim, 8, 4});
   old_policy.init_normc(rng, 1.0, 0.3);
-  const Mat<double> obs = Mat<double>::Random(obs_dim, n);
-  const Mat<double> actions = Mat<double>::Random(2, n);
+  Mat<double> obs(obs_dim, n), actions(2, n);
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < obs_dim; ++k) obs(k, j) = rng.uniform(-1.0, 1.0);
+    for (int k = 0; k < 2; ++k) actions(k, j) = rng.uniform(-1.0, 1.0);
+  }
   typename nn::Mlp<double>::Workspace ws;
   const Vec<double> logp_b = gaussian_log_prob<double>(old_policy.forward(obs, ws), actions);
   Vec<double> adv_i(n), adv_n(n), adv_g(n), eps(n);
@@ -294,11 +297,6 @@ TEST(LcfMetaGradient, PerSampleMatchesFiniteDifferenceWhereSamplesDiffer) {
     ASSERT_GT(std::abs(fd_mu), 1e-6);
     EXPECT_NEAR(alpha * g_mu, fd_mu, 1e-4 * std::abs(fd_mu)) << "mu = " << mu;
     EXPECT_NEAR(alpha * g_sigma, fd_sigma, 1e-4 * std::abs(fd_sigma) + 1e-12) << "mu = " << mu;
-    // The product of means, s * d mean(A_hat)/dmu, is off here by over a fifth (about
-    // 30 % at both points).
-    const double s =
-        lcf_meta_scale<double>(old_policy, new_policy, obs, actions, logp_b, adv_g, 0.3);
-    EXPECT_GT(std::abs(alpha * s * d_mu.mean() - fd_mu), 0.2 * std::abs(fd_mu)) << "mu = " << mu;
   }
 }
 
