@@ -89,7 +89,7 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
     EXPECT_NO_THROW(load_experiment_file(entry.path().string())) << entry.path();
     ++loaded;
   }
-  EXPECT_EQ(loaded, 31);  // 5 scenes x 6 algorithms, and CoPO Intersection with the per-sample LCF
+  EXPECT_EQ(loaded, 33);  // 5 scenes x 6 algorithms, and CoPO with the per-sample LCF on 3 scenes
 }
 
 }  // namespace
