@@ -160,6 +160,16 @@ TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
 namespace copo::learner {
 namespace {
 
+// J_G: the mean clipped surrogate (clip 0.3) of the global advantage at policy p.
+double clipped_surrogate(const nn::Mlp<double>& p, const Mat<double>& obs,
+                         const Mat<double>& actions, const Vec<double>& logp_b,
+                         const Vec<double>& adv_g) {
+  Mat<double> unused;
+  typename nn::Mlp<double>::Workspace w;
+  const Mat<double> out = p.forward(obs, w);
+  return -ppo_policy_loss<double>(out, out, actions, logp_b, adv_g, 0.3, 0.0, unused).loss;
+}
+
 // The first-order LCF meta-gradient on a tiny problem where it is exact: every sample has the
 // same observation and action, so grad log pi is one vector g for all of them. Then the
 // finite-difference derivative of J_G(theta_old + alpha grad_theta mean[log pi A_hat(p, q)])
@@ -202,11 +212,7 @@ TEST(LcfMetaGradient, MatchesFiniteDifferenceOfTheFirstOrderObjective) {
     return p;
   };
   auto global_objective = [&](const nn::Mlp<double>& p) {
-    Mat<double> unused;
-    typename nn::Mlp<double>::Workspace w;
-    return -ppo_policy_loss<double>(p.forward(obs, w), p.forward(obs, w), actions, logp_b, adv_g,
-                                    0.3, 0.0, unused)
-                .loss;
+    return clipped_surrogate(p, obs, actions, logp_b, adv_g);
   };
   for (double p0 : {0.0, 0.5}) {
     const LcfDistribution lcf{p0, std::log(0.2)};
@@ -269,11 +275,7 @@ TEST(LcfMetaGradient, PerSampleMatchesFiniteDifferenceWhereSamplesDiffer) {
     return p;
   };
   auto global_objective = [&](const nn::Mlp<double>& p) {
-    Mat<double> unused;
-    typename nn::Mlp<double>::Workspace w;
-    return -ppo_policy_loss<double>(p.forward(obs, w), p.forward(obs, w), actions, logp_b, adv_g,
-                                    0.3, 0.0, unused)
-                .loss;
+    return clipped_surrogate(p, obs, actions, logp_b, adv_g);
   };
   for (double mu : {0.0, 0.4}) {
     const double sigma = 0.2, h = 1e-5;
