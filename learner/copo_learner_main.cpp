@@ -22,6 +22,7 @@
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
 #include "learner/fragment_gate.h"
+#include "learner/gemm_threads.h"
 #include "learner/heartbeat.h"
 #include "learner/progress_log.h"
 #include "learner/wire_format.h"
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
   using namespace std::chrono_literals;
   CLI::App app{"Distributed learner: trains on fragments from copo_actor processes"};
   std::string config_path, run_dir = "runs/learner", run_id = "run", log_level, resume_path;
-  int max_policy_lag = 4, checkpoint_every = 10, sync_actors = 1;
+  int max_policy_lag = 4, checkpoint_every = 10, sync_actors = 1, threads = 0;
   double actor_timeout_s = 3.0;
   long steps = -1, max_transitions = 200000;
   copo::dds::DdsFlags dds;
@@ -66,11 +67,16 @@ int main(int argc, char** argv) {
   app.add_option("--max-fragment-transitions", max_transitions,
                  "larger fragments are refused as oversized")
       ->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads,
+                 "GEMM threads of the update (default: OMP_NUM_THREADS, else the cores); a "
+                 "synchronous run is bit-reproducible for the same seed and thread count")
+      ->check(CLI::Range(1, 256));
   app.add_option("--log-level", log_level, "log level");
   copo::dds::add_dds_flags(app, dds);
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
+    const int gemm_threads = copo::learner::use_gemm_threads(threads);
     const copo::dds::DdsOptions dds_options = copo::dds::resolve_dds_flags(dds, "learner");
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     // The digest is of the config file as the actors read it (before this process's overrides).
@@ -141,10 +147,13 @@ int main(int argc, char** argv) {
     };
     publish();
     copo::install_stop_handlers();
-    spdlog::info("learner {} on domain {}: waiting for fragments ({} env steps per batch, {})",
-                 run_id, o.domain, c.env_steps_per_batch,
-                 synchronous ? "synchronous"
-                             : "asynchronous, max policy lag " + std::to_string(max_policy_lag));
+    spdlog::info(
+        "learner {} on domain {}: waiting for fragments ({} env steps per batch, {}, {} GEMM "
+        "threads)",
+        run_id, o.domain, c.env_steps_per_batch,
+        synchronous ? "synchronous"
+                    : "asynchronous, max policy lag " + std::to_string(max_policy_lag),
+        gemm_threads);
     copo::learner::GateSettings gs;
     gs.run_id = run_id;
     gs.config_digest = digest;

@@ -12,13 +12,14 @@
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
+#include "learner/gemm_threads.h"
 #include "learner/progress_log.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Train CoPO or IPO on a scene in one process"};
   std::string scene = "intersection", algo = "copo", run_dir = "runs/train", log_level, config_path,
               resume_path;
-  int checkpoint_every = 10;
+  int checkpoint_every = 10, threads = 0;
   std::vector<std::string> overrides;
   copo::learner::TrainConfig c;
   app.add_option("--scene", scene,
@@ -46,10 +47,15 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--run-dir", run_dir, "where progress.csv and checkpoint.bin are written");
   app.add_option("--set", overrides, "scene config override key=value (repeatable)");
+  app.add_option("--threads", threads,
+                 "GEMM threads of the update (default: OMP_NUM_THREADS, else the cores); a run "
+                 "is bit-reproducible for the same seed and thread count")
+      ->check(CLI::Range(1, 256));
   app.add_option("--log-level", log_level, "log level");
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
+    const int gemm_threads = copo::learner::use_gemm_threads(threads);
     // The config file (or the paper preset), then every flag the user gave on top.
     copo::learner::TrainConfig base = config_path.empty()
                                           ? copo::learner::preset("paper")
@@ -94,9 +100,10 @@ int main(int argc, char** argv) {
                    trainer.iteration(), trainer.env_steps());
     };
     spdlog::info(
-        "training {} on {} ({} agents, obs {}), {} env steps, batch {} env steps, run dir {}", algo,
-        scene, c.scene.num_agents, trainer.collector().obs_dim(), c.max_env_steps,
-        c.env_steps_per_batch, run_dir);
+        "training {} on {} ({} agents, obs {}), {} env steps, batch {} env steps, {} GEMM "
+        "threads, run dir {}",
+        algo, scene, c.scene.num_agents, trainer.collector().obs_dim(), c.max_env_steps,
+        c.env_steps_per_batch, gemm_threads, run_dir);
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {

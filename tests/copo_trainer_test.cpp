@@ -6,6 +6,8 @@
 #include <set>
 
 #include "learner/gae.h"
+#include "learner/gemm_threads.h"
+#include "learner/progress_log.h"
 
 namespace copo::learner {
 namespace {
@@ -323,6 +325,32 @@ TEST(CopoTrainer, PerSampleLcfGradientUpdatesTheLcf) {
   }
   EXPECT_NE(trainer.lcf().p, p0);
   EXPECT_NE(trainer.lcf().q, q0);
+}
+
+// Runs with the same seed and the same GEMM thread count are bit-identical, with several
+// threads too (minibatches of 512 make the weight-gradient GEMMs deep enough to be blocked).
+TEST(CopoTrainer, SameSeedAndThreadCountGiveBitIdenticalPolicies) {
+  TrainConfig c;
+  c.scene.scene = "intersection";
+  c.scene.num_agents = 6;
+  c.scene = sim::resolve_scene_config(c.scene);
+  c.algorithm = Algorithm::kCopo;
+  c.env_steps_per_batch = 150;
+  c.hidden = 64;
+  c.minibatch = 512;
+  c.sgd_epochs = 2;
+  const int threads = Eigen::nbThreads();
+  auto digest_after_two_iterations = [&](int gemm_threads) {
+    use_gemm_threads(gemm_threads);
+    CopoTrainer trainer(c);
+    trainer.train_iteration();
+    trainer.train_iteration();
+    return parameter_digest(trainer.policy());
+  };
+  const uint64_t one = digest_after_two_iterations(1), two = digest_after_two_iterations(2);
+  EXPECT_EQ(digest_after_two_iterations(1), one);
+  EXPECT_EQ(digest_after_two_iterations(2), two);
+  use_gemm_threads(threads);
 }
 
 }  // namespace
