@@ -289,8 +289,11 @@ IterationStats CopoTrainer::update(const Batch& b) {
     st.lcf_s = update_lcf(b, old_policy, t[kIndividual].advantages, t[kNeighbourhood].advantages,
                           adv_g, m, s_d);
   }
-  st.lcf_mean_deg = lcf_.mean_degrees();
-  st.lcf_std_deg = lcf_.stddev_degrees();
+  st.has_lcf = config_.uses_lcf();
+  if (st.has_lcf) {
+    st.lcf_mean_deg = lcf_.mean_degrees();
+    st.lcf_std_deg = lcf_.stddev_degrees();
+  }
   return st;
 }
 

@@ -22,6 +22,7 @@ struct IterationStats {
   long batch_agent_steps = 0;
   EpisodeMetrics metrics;
   double policy_loss = 0, value_loss[3] = {0, 0, 0}, mean_kl = 0, kl_coef = 0, clip_fraction = 0;
+  bool has_lcf = false;  // the algorithm draws LCFs (CoPO); else the lcf_* fields stay 0
   double lcf_mean_deg = 0, lcf_std_deg = 0, lcf_s = 0;
   double sample_seconds = 0, update_seconds = 0;
 };

@@ -53,14 +53,16 @@ std::string progress_line(const IterationStats& s, const ProgressExtras& x, bool
   const auto& m = s.metrics;
   const double reward_mean = m.agents_ended > 0 ? m.reward_sum / m.agents_ended : 0.0;
   const double eta = (x.max_env_steps - s.env_steps) / std::max(x.env_steps_per_s, 1e-9);
+  char lcf[32] = "lcf      -    ";  // IPO and the other baselines have none
+  if (s.has_lcf) std::snprintf(lcf, sizeof lcf, "lcf %5.1f±%4.1f°", s.lcf_mean_deg, s.lcf_std_deg);
   char buf[512];
   int n = std::snprintf(
       buf, sizeof buf,
       "iter %4ld | env %8ld/%ld | success %.3f crash %.3f out %.3f (%ld ended) | reward %7.2f | "
-      "lcf %5.1f±%4.1f° | kl %.4f | %6.0f env steps/s",
+      "%s | kl %.4f | %6.0f env steps/s",
       s.iteration, s.env_steps, x.max_env_steps, m.rate(Termination::kSuccess),
       m.rate(Termination::kCrash), m.rate(Termination::kOutOfRoad), m.agents_ended, reward_mean,
-      s.lcf_mean_deg, s.lcf_std_deg, s.mean_kl, x.env_steps_per_s);
+      lcf, s.mean_kl, x.env_steps_per_s);
   if (distributed && n > 0 && n < static_cast<int>(sizeof buf))
     n += std::snprintf(buf + n, sizeof buf - n,
                        " | lag %.1f | actors %d | fragments %ld, rejected %ld", x.policy_lag,
