@@ -89,7 +89,7 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
     EXPECT_NO_THROW(load_experiment_file(entry.path().string())) << entry.path();
     ++loaded;
   }
-  EXPECT_EQ(loaded, 35);  // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2
+  EXPECT_EQ(loaded, 36);  // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2 + IPO
 }
 
 }  // namespace
