@@ -110,9 +110,8 @@ TEST(LcfObjective, EqualAdvantagesPushTowardsFortyFiveDegrees) {
   EXPECT_LT(dp, 0.0);
 }
 
-// A short CoPO run on a small Intersection: batches are well formed, every transition is in
-// exactly one segment, the LCF feature is the last observation value, and the update runs.
-TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
+// A 6-agent Intersection CoPO run small enough for unit tests.
+TrainConfig small_copo_config() {
   TrainConfig c;
   c.scene.scene = "intersection";
   c.scene.num_agents = 6;
@@ -122,6 +121,13 @@ TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
   c.hidden = 32;
   c.minibatch = 64;
   c.sgd_epochs = 2;
+  return c;
+}
+
+// A short CoPO run on a small Intersection: batches are well formed, every transition is in
+// exactly one segment, the LCF feature is the last observation value, and the update runs.
+TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
+  TrainConfig c = small_copo_config();
   c.lcf_init_degrees = 20.0;
   CopoTrainer trainer(c);
   for (int it = 0; it < 3; ++it) {
@@ -306,15 +312,7 @@ TEST(LcfMetaGradient, PerSampleMatchesFiniteDifferenceWhereSamplesDiffer) {
 
 // The per-sample option trains: the LCF moves, stays finite, and lcf_s reports its estimate.
 TEST(CopoTrainer, PerSampleLcfGradientUpdatesTheLcf) {
-  TrainConfig c;
-  c.scene.scene = "intersection";
-  c.scene.num_agents = 6;
-  c.scene = sim::resolve_scene_config(c.scene);
-  c.algorithm = Algorithm::kCopo;
-  c.env_steps_per_batch = 120;
-  c.hidden = 32;
-  c.minibatch = 64;
-  c.sgd_epochs = 2;
+  TrainConfig c = small_copo_config();
   c.lcf_gradient = "per_sample";
   CopoTrainer trainer(c);
   const double p0 = trainer.lcf().p, q0 = trainer.lcf().q;
@@ -330,15 +328,10 @@ TEST(CopoTrainer, PerSampleLcfGradientUpdatesTheLcf) {
 // Runs with the same seed and the same GEMM thread count are bit-identical, with several
 // threads too (minibatches of 512 make the weight-gradient GEMMs deep enough to be blocked).
 TEST(CopoTrainer, SameSeedAndThreadCountGiveBitIdenticalPolicies) {
-  TrainConfig c;
-  c.scene.scene = "intersection";
-  c.scene.num_agents = 6;
-  c.scene = sim::resolve_scene_config(c.scene);
-  c.algorithm = Algorithm::kCopo;
+  TrainConfig c = small_copo_config();
   c.env_steps_per_batch = 150;
   c.hidden = 64;
   c.minibatch = 512;
-  c.sgd_epochs = 2;
   const int threads = Eigen::nbThreads();
   auto digest_after_two_iterations = [&](int gemm_threads) {
     use_gemm_threads(gemm_threads);
