@@ -34,7 +34,13 @@ for d in "$RUNS"/*_s[0-9]*; do
   done
 done
 [ ${#GROUP[@]} -gt 0 ] || { echo "report.sh: no runs named SCENE_ALGO_sSEED with progress in $RUNS" >&2; exit 2; }
-label() { case "$1" in copo) echo CoPO ;; ipo) echo IPO ;; mfpo) echo MFPO ;; cl) echo CL ;; ccppo) echo CCPPO ;; copo_per_sample) echo "CoPO per-sample" ;; copo_authors_code) echo "CoPO authors-code" ;; ipo_authors_code) echo "IPO authors-code" ;; *) echo "$1" ;; esac; }
+# "copo_authors_code" -> "CoPO authors-code": the algorithm's name, then the config's variant.
+label() {
+  local base="${1%%_*}" variant=""
+  [ "$1" = "$base" ] || variant=" $(tr _ - <<< "${1#*_}")"
+  case "$base" in copo) base=CoPO ;; ipo) base=IPO ;; mfpo) base=MFPO ;; cl) base=CL ;; ccppo) base=CCPPO ;; esac
+  echo "$base$variant"
+}
 EVAL="$OUT/evaluation.csv"
 rm -f "$EVAL"
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
