@@ -2,8 +2,9 @@
 # One report over a set of runs named SCENE_ALGO_sSEED (deploy/sweep.sh makes them): learning
 # curves per scene (mean and std over seeds; curriculum phases for CL), the LCF of CoPO over
 # training, the evaluation of every final checkpoint (20 episodes, the paper's protocol), the
-# generalisation table with 0 / 25 / 50 / 75 % rule-based vehicles, and trajectory figures of
-# the trained populations. Writes PNG, CSV and OUT/README.md, which gathers them.
+# generalisation table with 0 / 25 / 50 / 75 % rule-based vehicles, trajectory figures of the
+# trained populations, and, for runs with snapshots (deploy/sweep.sh --snapshot-every), the test
+# success of every snapshot over training. Writes PNG, CSV and OUT/README.md, which gathers them.
 # Usage: deploy/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -43,14 +44,36 @@ label() {
 }
 EVAL="$OUT/evaluation.csv"
 rm -f "$EVAL"
+rm -rf "$OUT/test_curves"
+# Test success of each snapshot of run $1 (no rule-based vehicles), as OUT/test_curves/RUN.csv
+# with the columns copo_plot reads (env_steps first).
+test_curve() {
+  local d="$1" tmp
+  compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
+  mkdir -p "$OUT/test_curves"
+  tmp="$(mktemp)"
+  for snap in "$d"/snapshots/checkpoint_*.bin; do
+    "$BUILD/learner/copo_eval" --checkpoint "$snap" --episodes "$EPISODES" --idm-fractions 0 --csv "$tmp" > /dev/null
+  done
+  awk -F, 'NR == 1 { print "env_steps,success_rate,success_std,failures_per_episode"; next }
+    { print $4 "," $6 "," $7 "," $12 }' "$tmp" | { read -r h; echo "$h"; sort -t, -k1,1n; } \
+    > "$OUT/test_curves/$(basename "$d").csv"
+  rm -f "$tmp"
+}
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
 for scene in $scenes; do
-  curves=() lcf_curves=()
+  curves=() lcf_curves=() test_curves=()
   for key in $(printf '%s\n' "${!GROUP[@]}" | grep "^$scene " | cut -d' ' -f2 | sort); do
     curves+=("$(label "$key")=${GROUP["$scene $key"]}")
     first="${GROUP["$scene $key"]%%,*}"
     case "$key" in copo|copo_*) [ "$key" = copo_fixed_lcf ] || lcf_curves+=("$(label "$key")=$first") ;; esac
     IFS=, read -ra dirs <<< "${GROUP["$scene $key"]}"
+    tested=()
+    for d in "${dirs[@]}"; do
+      test_curve "$d"
+      [ -f "$OUT/test_curves/$(basename "$d").csv" ] && tested+=("$OUT/test_curves/$(basename "$d").csv")
+    done
+    [ ${#tested[@]} -gt 0 ] && test_curves+=("$(label "$key")=$(IFS=,; echo "${tested[*]}")")
     for d in "${dirs[@]}"; do
       [ -f "$d/checkpoint.bin" ] || continue
       extra=()
@@ -65,6 +88,10 @@ for scene in $scenes; do
   fi
   "$BUILD/learner/copo_plot" --out "$OUT/${scene}_success.png" --title "$scene: training success rate" \
     --ylabel "success rate" "${curves[@]}"
+  if [ ${#test_curves[@]} -gt 0 ]; then
+    "$BUILD/learner/copo_plot" --out "$OUT/${scene}_test_success.png" --smooth 1 \
+      --title "$scene: test success of snapshots ($EPISODES episodes each)" --ylabel "success rate" "${test_curves[@]}"
+  fi
 done
 
 # Markdown: the evaluation (no rule-based vehicles), the generalisation table, the figures.
@@ -97,16 +124,20 @@ done
   echo
   echo "## Runs"
   echo
-  echo "| run | env steps | wall-clock | training success (last 5 iterations) |"
-  echo "|---|---|---|---|"
+  echo "| run | env steps | wall-clock | training success (last 5 iterations) | test success, last 3 snapshots |"
+  echo "|---|---|---|---|---|"
   for key in $(printf '%s\n' "${!GROUP[@]}" | sort | tr ' ' ':'); do
     IFS=, read -ra dirs <<< "${GROUP["${key/:/ }"]}"
     for d in "${dirs[@]}"; do
+      tc="$OUT/test_curves/$(basename "$d").csv"
+      snaps="-"
+      [ -f "$tc" ] && snaps=$(tail -n +2 "$tc" | tail -n 3 | awk -F, '{ s += $2; n++; k = k (k ? ", " : "") int($1 / 1000) "k" }
+        END { if (n) printf("%.3f (%s)", s / n, k); else printf("-") }')
       # Wall-clock over resumed segments: elapsed_s restarts with each process.
-      awk -F, -v name="$(basename "$d")" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "elapsed_s") e = i; next }
+      awk -F, -v name="$(basename "$d")" -v snaps="$snaps" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "elapsed_s") e = i; next }
         { if ($e < prev) total += prev; prev = $e; steps = $2; s[NR] = $5 }
         END { total += prev; m = 0; c = 0; for (i = NR; i > NR - 5 && i > 1; i--) { m += s[i]; c++ }
-              printf("| %s | %d | %dh%02dm | %.3f |\n", name, steps, total / 3600, (total % 3600) / 60, c ? m / c : 0) }' "$d/progress.csv"
+              printf("| %s | %d | %dh%02dm | %.3f | %s |\n", name, steps, total / 3600, (total % 3600) / 60, c ? m / c : 0, snaps) }' "$d/progress.csv"
     done
   done
   echo
@@ -135,6 +166,7 @@ done
     echo "## $scene"
     echo
     echo "![training success]($(basename "$OUT")/${scene}_success.png)" | sed "s|$(basename "$OUT")/||"
+    [ -f "$OUT/${scene}_test_success.png" ] && echo && echo "![test success of snapshots](${scene}_test_success.png)"
     [ -f "$OUT/${scene}_lcf.png" ] && echo && echo "![LCF](${scene}_lcf.png)"
     for f in "$OUT/${scene}"_*_trajectory.png; do
       [ -f "$f" ] && echo && echo "![trajectories]($(basename "$f"))"

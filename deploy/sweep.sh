@@ -5,13 +5,16 @@
 # each its own --shard K/N (run i goes to machine i mod N).
 # Usage: deploy/sweep.sh [--scenes "intersection roundabout"] [--algos "copo ipo"]
 #          [--seeds "0 1 2"] [--steps N] [--out runs/sweep] [--shard K/N] [--distributed]
+#          [--snapshot-every N]
+#   --snapshot-every  keep a copy of each run's checkpoint every N env steps (default 100000;
+#                  0: none) in RUN_DIR/snapshots/, which deploy/report.sh evaluates
 #   --distributed  train each run with deploy/train.sh (learner + 2 actors) instead of copo_train
 # Set COPO_BUILD_DIR to use another build (e.g. one configured with -DCOPO_NATIVE=ON).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENES="intersection roundabout" ALGOS="copo ipo" SEEDS="0" STEPS="" OUT="$ROOT/runs/sweep"
-SHARD="0/1" DISTRIBUTED=0
+SHARD="0/1" DISTRIBUTED=0 SNAPSHOT=100000
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenes) SCENES="${2:?--scenes needs a list}"; shift 2 ;;
@@ -21,13 +24,15 @@ while [ $# -gt 0 ]; do
     --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
     --shard) SHARD="${2:?--shard needs K/N}"; shift 2 ;;
     --distributed) DISTRIBUTED=1; shift ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --snapshot-every) SNAPSHOT="${2:?--snapshot-every needs a number}"; shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "sweep.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 K="${SHARD%/*}" N="${SHARD#*/}"
 case "$K/$N" in *[!0-9/]*|/*|*/) echo "sweep.sh: --shard needs K/N with whole numbers, got '$SHARD'" >&2; exit 2 ;; esac
 [ "$K" -lt "$N" ] || { echo "sweep.sh: --shard $SHARD: K must be below N" >&2; exit 2; }
+case "$SNAPSHOT" in ''|*[!0-9]*) echo "sweep.sh: --snapshot-every needs a whole number, got '$SNAPSHOT'" >&2; exit 2 ;; esac
 [ -z "$STEPS" ] || case "$STEPS" in *[!0-9]*) echo "sweep.sh: --steps needs a whole number, got '$STEPS'" >&2; exit 2 ;; esac
 for s in $SEEDS; do case "$s" in *[!0-9]*) echo "sweep.sh: seed '$s' is not a whole number" >&2; exit 2 ;; esac; done
 [ -x "$BUILD/learner/copo_train" ] || bash "$ROOT/deploy/build.sh"
@@ -46,12 +51,12 @@ for scene in $SCENES; do
       echo "sweep: $dir" >&2
       if [ "$DISTRIBUTED" -eq 1 ]; then
         if [ -f "$dir/checkpoint.bin" ] && [ -f "$dir/run_id" ]; then
-          bash "$ROOT/deploy/train.sh" --resume "$dir" ${STEPS:+--steps "$STEPS"}
+          bash "$ROOT/deploy/train.sh" --resume "$dir" --snapshot-every "$SNAPSHOT" ${STEPS:+--steps "$STEPS"}
         else
-          bash "$ROOT/deploy/train.sh" --config "$cfg" --seed "$seed" --run-dir "$dir" ${STEPS:+--steps "$STEPS"}
+          bash "$ROOT/deploy/train.sh" --config "$cfg" --seed "$seed" --run-dir "$dir" --snapshot-every "$SNAPSHOT" ${STEPS:+--steps "$STEPS"}
         fi
       else
-        args=(--config "$cfg" --seed "$seed" --run-dir "$dir" ${STEPS:+--steps "$STEPS"})
+        args=(--config "$cfg" --seed "$seed" --run-dir "$dir" --snapshot-every "$SNAPSHOT" ${STEPS:+--steps "$STEPS"})
         [ -f "$dir/checkpoint.bin" ] && args+=(--resume "$dir/checkpoint.bin")
         if ! "$BUILD/learner/copo_train" "${args[@]}" 2>&1 | tee -a "$dir/train.log"; then
           echo "sweep.sh: $dir failed (see $dir/train.log)" >&2

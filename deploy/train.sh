@@ -6,19 +6,20 @@
 # Usage: deploy/train.sh [--scene S] [--algo A] [--actors N] [--steps N] [--config FILE]
 #          [--run-dir DIR] [--resume RUN_DIR] [--sync] [--max-policy-lag K] [--domain D]
 #          [--fragment-length N] [--scenes-per-actor N] [--seed N] [--secure DIR]
-#          [--set key=value ...]
+#          [--snapshot-every N] [--set key=value ...]
 #   --scene      roundabout | intersection (default) | tollgate | bottleneck | parking_lot
 #   --algo       copo (default) | ipo | copo_fixed_lcf | mfpo | cl | ccppo
 #   --sync       max_policy_lag 0: strictly on-policy, reproducible from the seed
 #   --resume     continue RUN_DIR from its last checkpoint (same config, same run id)
 #   --secure     DDS Security with the material in DIR (made by deploy/security/make_certs.sh
 #                DIR when DIR does not exist yet): authenticated, access-controlled, encrypted
+#   --snapshot-every  keep a copy of the checkpoint every N env steps in RUN_DIR/snapshots/
 #   --set        scene override (num_agents=20, ...) or top-level config field (seed=3, ...)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
-RESUME="" LAG=4 SCENES=1 EXTRA=() SECURE=()
+RESUME="" LAG=4 SCENES=1 SNAPSHOT=0 EXTRA=() SECURE=()
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -32,17 +33,18 @@ while [ $# -gt 0 ]; do
     --domain) need "$@"; DOMAIN="$2"; shift 2 ;;
     --fragment-length) need "$@"; FRAGMENT="$2"; shift 2 ;;
     --scenes-per-actor) need "$@"; SCENES="$2"; shift 2 ;;
+    --snapshot-every) need "$@"; SNAPSHOT="$2"; shift 2 ;;
     --sync) LAG=0; shift ;;
     --max-policy-lag) need "$@"; LAG="$2"; shift 2 ;;
     --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
     --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
     --secure) need "$@"; SECURE=(--secure "$2"); shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 for v in "--actors:$ACTORS" "--fragment-length:$FRAGMENT" "--domain:$DOMAIN" "--max-policy-lag:$LAG" \
-         "--scenes-per-actor:$SCENES" ${STEPS:+"--steps:$STEPS"}; do
+         "--scenes-per-actor:$SCENES" "--snapshot-every:$SNAPSHOT" ${STEPS:+"--steps:$STEPS"}; do
   case "${v#*:}" in ''|*[!0-9]*) echo "train.sh: ${v%%:*} needs a whole number, got '${v#*:}'" >&2; exit 2 ;; esac
 done
 [ "$ACTORS" -ge 1 ] || { echo "train.sh: --actors must be at least 1" >&2; exit 2; }
@@ -91,6 +93,7 @@ fi
 LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG" "${SECURE[@]}")
 [ "$LAG" -eq 0 ] && LEARNER_ARGS+=(--sync-actors "$ACTORS")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
+[ "$SNAPSHOT" -gt 0 ] && LEARNER_ARGS+=(--snapshot-every "$SNAPSHOT")
 
 PIDS=()
 cleanup() {

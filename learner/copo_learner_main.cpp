@@ -25,6 +25,7 @@
 #include "learner/gemm_threads.h"
 #include "learner/heartbeat.h"
 #include "learner/progress_log.h"
+#include "learner/snapshots.h"
 #include "learner/wire_format.h"
 
 namespace {
@@ -46,10 +47,15 @@ int main(int argc, char** argv) {
   CLI::App app{"Distributed learner: trains on fragments from copo_actor processes"};
   std::string config_path, run_dir = "runs/learner", run_id = "run", log_level, resume_path;
   int max_policy_lag = 4, checkpoint_every = 10, sync_actors = 1, threads = 0;
+  copo::learner::SnapshotSchedule snapshots;
   double actor_timeout_s = 3.0;
   long steps = -1, max_transitions = 200000;
   copo::dds::DdsFlags dds;
   app.add_option("--config", config_path, "experiment config (deploy/configs/*.pbtxt)")->required();
+  app.add_option("--snapshot-every", snapshots.every,
+                 "also keep a copy of the checkpoint every this many env steps, in "
+                 "RUN_DIR/snapshots/ (0: none)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--run-dir", run_dir, "progress.csv, checkpoint.bin and the log go here");
   app.add_option("--run-id", run_id, "DDS partition: actors of the same run id only");
   app.add_option("--max-policy-lag", max_policy_lag,
@@ -225,6 +231,7 @@ int main(int argc, char** argv) {
       }
       fragments += static_cast<long>(parts.size());
       const int batch_agents = agents_now();
+      const long before = trainer.env_steps();
       const copo::learner::IterationStats s = trainer.train_on(acc);
       publish();
       copo::learner::ProgressExtras x;
@@ -241,6 +248,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       if (s.iteration % checkpoint_every == 0)
         copo::learner::write_checkpoint_file(ckpt_path, trainer.checkpoint());
+      copo::learner::write_snapshot_if_due(snapshots, run_dir, before, trainer);
     }
     copo::learner::write_checkpoint_file(ckpt_path, trainer.checkpoint());
     spdlog::info("checkpoint written: {} (iteration {}, {} env steps)", ckpt_path,

@@ -14,12 +14,14 @@
 #include "learner/experiment_config.h"
 #include "learner/gemm_threads.h"
 #include "learner/progress_log.h"
+#include "learner/snapshots.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Train CoPO or IPO on a scene in one process"};
   std::string scene = "intersection", algo = "copo", run_dir = "runs/train", log_level, config_path,
               resume_path;
   int checkpoint_every = 10, threads = 0;
+  copo::learner::SnapshotSchedule snapshots;
   std::vector<std::string> overrides;
   copo::learner::TrainConfig c;
   app.add_option("--scene", scene,
@@ -45,6 +47,10 @@ int main(int argc, char** argv) {
                  "checkpoint to continue from (counters, networks, optimisers)");
   app.add_option("--checkpoint-every", checkpoint_every, "iterations between checkpoints")
       ->check(CLI::PositiveNumber);
+  app.add_option("--snapshot-every", snapshots.every,
+                 "also keep a copy of the checkpoint every this many env steps, in "
+                 "RUN_DIR/snapshots/ (0: none)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--run-dir", run_dir, "where progress.csv and checkpoint.bin are written");
   app.add_option("--set", overrides, "scene config override key=value (repeatable)");
   app.add_option("--threads", threads,
@@ -107,6 +113,7 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
+      const long before = trainer.env_steps();
       const copo::learner::IterationStats s = trainer.train_iteration();
       copo::learner::ProgressExtras x;
       x.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -117,6 +124,7 @@ int main(int argc, char** argv) {
       std::printf("%s\n", copo::learner::progress_line(s, x, false).c_str());
       std::fflush(stdout);
       if (s.iteration % checkpoint_every == 0) save();
+      copo::learner::write_snapshot_if_due(snapshots, run_dir, before, trainer);
     }
     save();
     if (copo::stop_requested()) spdlog::info("stopped by signal");

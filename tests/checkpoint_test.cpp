@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "learner/copo_trainer.h"
+#include "learner/snapshots.h"
 
 namespace copo::learner {
 namespace {
@@ -106,6 +108,43 @@ TEST(Checkpoint, WriteIsAtomic) {
               std::string::npos);
   std::filesystem::remove_all(blocked);
   std::filesystem::remove(path);
+}
+
+TEST(Snapshots, DueOncePerCrossedMultipleAndNamesSortByEnvSteps) {
+  const SnapshotSchedule off{0}, every{100000};
+  EXPECT_FALSE(off.due(99000, 101000));
+  EXPECT_FALSE(every.due(0, 99999));
+  EXPECT_TRUE(every.due(99999, 100000));
+  EXPECT_TRUE(every.due(99000, 101024));
+  EXPECT_FALSE(every.due(100000, 101024));  // already taken at 100000
+  EXPECT_TRUE(every.due(150000, 350000));   // two multiples crossed, one snapshot
+  EXPECT_FALSE(every.due(200000, 200000));
+  // Batches of 1024 env steps from 0 to 1 M: one snapshot per 100 k, ten in all.
+  int taken = 0;
+  for (long s = 0; s < 1000448; s += 1024) taken += every.due(s, s + 1024);
+  EXPECT_EQ(taken, 10);
+  EXPECT_EQ(snapshot_path("runs/a", 200704), "runs/a/snapshots/checkpoint_000200704.bin");
+  EXPECT_LT(snapshot_path("r", 99840), snapshot_path("r", 1000448));
+}
+
+TEST(Snapshots, WrittenWhenDueAndReadableAsCheckpoints) {
+  CopoTrainer t(tiny());  // 60 env steps per batch
+  const std::string dir = temp_path("snapshots_run");
+  std::filesystem::remove_all(dir);
+  const SnapshotSchedule every{100};
+  std::vector<long> written;
+  for (int i = 0; i < 4; ++i) {
+    const long before = t.env_steps();
+    t.train_iteration();
+    if (write_snapshot_if_due(every, dir, before, t)) written.push_back(t.env_steps());
+  }
+  ASSERT_EQ(written, (std::vector<long>{120, 240}));
+  for (long steps : written) {
+    CopoTrainer u(tiny());
+    u.restore(read_checkpoint_file(snapshot_path(dir, steps)));
+    EXPECT_EQ(u.env_steps(), steps);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

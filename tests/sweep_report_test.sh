@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # deploy/sweep.sh and deploy/report.sh end to end on a tiny grid: runs are trained, a finished
 # run is skipped, an unfinished one resumes from its checkpoint, and the report gathers curves,
-# the evaluation and generalisation tables and trajectory figures into one README.md.
+# the evaluation and generalisation tables, trajectory figures and the test success of the runs'
+# snapshots into one README.md.
 set -uo pipefail
 ROOT="$1" BUILD="$2"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 export COPO_BUILD_DIR="$BUILD"
 fail() { echo "FAIL: $*"; tail -20 "$TMP/log" 2>/dev/null; exit 1; }
-sweep() { bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos "copo ipo" --out "$TMP/sweep" "$@" > "$TMP/log" 2>&1; }
+sweep() { bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos "copo ipo" --out "$TMP/sweep" --snapshot-every 1024 "$@" > "$TMP/log" 2>&1; }
 sweep --steps 1024 || fail "sweep failed"
 for r in parking_lot_copo_s0 parking_lot_ipo_s0; do
   [ -f "$TMP/sweep/$r/done" ] && [ -s "$TMP/sweep/$r/checkpoint.bin" ] || fail "$r not finished"
@@ -17,18 +18,27 @@ sweep --steps 1024 || fail "second sweep failed"
 [ "$(grep -c "finished, skipped" "$TMP/log")" -eq 2 ] || fail "finished runs were not skipped"
 # A longer budget for one run: it resumes (iterations continue) instead of starting over.
 rm "$TMP/sweep/parking_lot_ipo_s0/done"
-bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 2048 --out "$TMP/sweep" > "$TMP/log" 2>&1 \
+bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 2048 --out "$TMP/sweep" --snapshot-every 1024 > "$TMP/log" 2>&1 \
   || fail "resumed sweep failed"
 iters=$(tail -n +2 "$TMP/sweep/parking_lot_ipo_s0/progress.csv" | cut -d, -f1 | tr '\n' ' ')
 [ "$iters" = "1 2 " ] || fail "iterations after resume: '$iters'"
+snaps=$(cd "$TMP/sweep/parking_lot_ipo_s0/snapshots" && ls | tr '\n' ' ')
+[ "$snaps" = "checkpoint_000001024.bin checkpoint_000002048.bin " ] || fail "snapshots: '$snaps'"
+bash "$ROOT/deploy/sweep.sh" --snapshot-every x > "$TMP/log" 2>&1 && fail "--snapshot-every x accepted"
+grep -q "snapshot-every needs a whole number" "$TMP/log" || fail "bad --snapshot-every message"
 bash "$ROOT/deploy/sweep.sh" --shard 2/2 > "$TMP/log" 2>&1 && fail "--shard 2/2 accepted"
 grep -q "K must be below N" "$TMP/log" || fail "bad --shard message"
 bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0,0.5 \
   > "$TMP/log" 2>&1 || fail "report failed"
 for f in README.md evaluation.csv parking_lot_success.png parking_lot_lcf.png \
-         parking_lot_copo_trajectory.png parking_lot_ipo_trajectory.png; do
+         parking_lot_copo_trajectory.png parking_lot_ipo_trajectory.png parking_lot_test_success.png \
+         test_curves/parking_lot_ipo_s0.csv; do
   [ -s "$TMP/report/$f" ] || fail "report lacks $f"
 done
 grep -q "| CoPO | 50 % |" "$TMP/report/README.md" || fail "no generalisation row in the report"
 grep -q "parking_lot_ipo_s0 | 2048 |" "$TMP/report/README.md" || fail "no run row in the report"
+[ "$(cut -d, -f1 "$TMP/report/test_curves/parking_lot_ipo_s0.csv" | tr '\n' ' ')" = "env_steps 1024 2048 " ] \
+  || fail "test curve rows: $(cat "$TMP/report/test_curves/parking_lot_ipo_s0.csv")"
+grep -Eq "parking_lot_ipo_s0 \| 2048 \| .* \| [0-9.]+ \(1k, 2k\) \|" "$TMP/report/README.md" \
+  || fail "no test success of the last snapshots in the run row"
 echo "sweep and report test passed"
