@@ -51,14 +51,14 @@ test_curve() {
   local d="$1" tmp
   compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
   mkdir -p "$OUT/test_curves"
-  tmp="$(mktemp)"
+  tmp="$(mktemp -d)/evaluation.csv"  # a new file: copo_eval writes the header only then
   for snap in "$d"/snapshots/checkpoint_*.bin; do
     "$BUILD/learner/copo_eval" --checkpoint "$snap" --episodes "$EPISODES" --idm-fractions 0 --csv "$tmp" > /dev/null
   done
   awk -F, 'NR == 1 { print "env_steps,success_rate,success_std,failures_per_episode"; next }
     { print $4 "," $6 "," $7 "," $12 }' "$tmp" | { read -r h; echo "$h"; sort -t, -k1,1n; } \
     > "$OUT/test_curves/$(basename "$d").csv"
-  rm -f "$tmp"
+  rm -rf "$(dirname "$tmp")"
 }
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
 for scene in $scenes; do
