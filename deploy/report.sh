@@ -44,20 +44,26 @@ label() {
 }
 EVAL="$OUT/evaluation.csv"
 rm -f "$EVAL"
-rm -rf "$OUT/test_curves"
 # Test success of each snapshot of run $1 (no rule-based vehicles), as OUT/test_curves/RUN.csv
-# with the columns copo_plot reads (env_steps first).
+# with the columns copo_plot reads (env_steps first). Kept from an earlier report when RUN.key
+# shows the same snapshots (names and sizes) and episode count: they take ~35 s each.
 test_curve() {
-  local d="$1" tmp
+  local d="$1" tmp name key
   compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
   mkdir -p "$OUT/test_curves"
+  name="$OUT/test_curves/$(basename "$d")"
+  key="episodes $EPISODES $(cd "$d/snapshots" && ls -l checkpoint_*.bin | awk '{ printf("%s:%s ", $NF, $5) }')"
+  if [ -f "$name.csv" ] && [ -f "$name.key" ] && [ "$(cat "$name.key")" = "$key" ]; then
+    echo "report: $(basename "$d"): test curve of an earlier report kept (same snapshots)" >&2
+    return 0
+  fi
   tmp="$(mktemp -d)/evaluation.csv"  # a new file: copo_eval writes the header only then
   for snap in "$d"/snapshots/checkpoint_*.bin; do
     "$BUILD/learner/copo_eval" --checkpoint "$snap" --episodes "$EPISODES" --idm-fractions 0 --csv "$tmp" > /dev/null
   done
   awk -F, 'NR == 1 { print "env_steps,success_rate,success_std,failures_per_episode"; next }
-    { print $4 "," $6 "," $7 "," $12 }' "$tmp" | { read -r h; echo "$h"; sort -t, -k1,1n; } \
-    > "$OUT/test_curves/$(basename "$d").csv"
+    { print $4 "," $6 "," $7 "," $12 }' "$tmp" | { read -r h; echo "$h"; sort -t, -k1,1n; } > "$name.csv"
+  echo "$key" > "$name.key"
   rm -rf "$(dirname "$tmp")"
 }
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)

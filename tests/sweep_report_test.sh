@@ -41,4 +41,13 @@ grep -q "parking_lot_ipo_s0 | 2048 |" "$TMP/report/README.md" || fail "no run ro
   || fail "test curve rows: $(cat "$TMP/report/test_curves/parking_lot_ipo_s0.csv")"
 grep -Eq "parking_lot_ipo_s0 \| 2048 \| .* \| [0-9.]+ \(1k, 2k\) \|" "$TMP/report/README.md" \
   || fail "no test success of the last snapshots in the run row"
+# A second report keeps the test curves of unchanged snapshots and redoes them for another count.
+cp "$TMP/report/test_curves/parking_lot_ipo_s0.csv" "$TMP/curve_before"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "second report failed"
+[ "$(grep -c "test curve of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "test curves not kept"
+cmp -s "$TMP/curve_before" "$TMP/report/test_curves/parking_lot_ipo_s0.csv" || fail "kept curve changed"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 2 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "third report failed"
+grep -q "test curve of an earlier report kept" "$TMP/log" && fail "test curve kept for another episode count"
 echo "sweep and report test passed"
