@@ -37,6 +37,19 @@ bool wait_matched(const Reader& r, int n) {
   return false;
 }
 
+// The writer's side of the match. A VOLATILE stream writer sends nothing to a reader it has not
+// matched yet, and the two sides match independently: the reader's match alone is not enough
+// before the first write (a sample written in between never arrives).
+bool wait_writer_matched(eprosima::fastdds::dds::DataWriter* writer, int n) {
+  for (int i = 0; i < 100; ++i) {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    writer->get_publication_matched_status(st);
+    if (st.current_count >= n) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
 learner::Batch real_batch() {
   learner::TrainConfig c;
   c.scene.scene = "roundabout";
@@ -61,6 +74,7 @@ TEST(DdsLoopback, FragmentsArriveReliablyInOrder) {
       actor_node.topic("copo_fragments", TypeSupport(new wire::TrajectoryFragmentPubSubType()));
   auto* writer = actor_node.create_writer(wt, dds::TopicKind::kStream);
   ASSERT_TRUE(wait_matched(inbox, 1)) << "no match within 5 s";
+  ASSERT_TRUE(wait_writer_matched(writer, 1)) << "the writer did not match within 5 s";
   const int count = 6;
   for (int k = 0; k < count; ++k) {
     wire::TrajectoryFragment f =
@@ -95,12 +109,7 @@ TEST(DdsLoopback, FullQueueDropsCountedAndNeverStalls) {
       writer_node.topic("copo_heartbeat", TypeSupport(new wire::HeartbeatPubSubType())),
       dds::TopicKind::kStream);
   ASSERT_TRUE(wait_matched(inbox, 1));
-  for (int i = 0; i < 100; ++i) {  // and the writer has matched the reader
-    eprosima::fastdds::dds::PublicationMatchedStatus st;
-    writer->get_publication_matched_status(st);
-    if (st.current_count > 0) break;
-    std::this_thread::sleep_for(50ms);
-  }
+  ASSERT_TRUE(wait_writer_matched(writer, 1));
   const int count = 3000;
   std::atomic<bool> produced{false};
   std::thread producer([&] {
