@@ -130,8 +130,8 @@ done
   echo
   echo "## Runs"
   echo
-  echo "| run | env steps | wall-clock | training success (last 5 iterations) | test success, last 3 snapshots |"
-  echo "|---|---|---|---|---|"
+  echo "| run | env steps | wall-clock | training success (last 5 iterations) | training success, last 2 % of env steps | test success, last 3 snapshots |"
+  echo "|---|---|---|---|---|---|"
   for key in $(printf '%s\n' "${!GROUP[@]}" | sort | tr ' ' ':'); do
     IFS=, read -ra dirs <<< "${GROUP["${key/:/ }"]}"
     for d in "${dirs[@]}"; do
@@ -141,9 +141,12 @@ done
         END { if (n) printf("%.3f (%s)", s / n, k); else printf("-") }')
       # Wall-clock over resumed segments: elapsed_s restarts with each process.
       awk -F, -v name="$(basename "$d")" -v snaps="$snaps" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "elapsed_s") e = i; next }
-        { if ($e < prev) total += prev; prev = $e; steps = $2; s[NR] = $5 }
+        { if ($e < prev) total += prev; prev = $e; steps = $2; s[NR] = $5; at[NR] = $2 }
         END { total += prev; m = 0; c = 0; for (i = NR; i > NR - 5 && i > 1; i--) { m += s[i]; c++ }
-              printf("| %s | %d | %dh%02dm | %.3f | %s |\n", name, steps, total / 3600, (total % 3600) / 60, c ? m / c : 0, snaps) }' "$d/progress.csv"
+              # The authors plot the mean training success over 980 k-1 M env steps: the last 2 %.
+              w = 0; wc = 0; for (i = NR; i > 1 && (wc == 0 || at[i] > 0.98 * steps); i--) { w += s[i]; wc++ }
+              printf("| %s | %d | %dh%02dm | %.3f | %.3f | %s |\n", name, steps, total / 3600, (total % 3600) / 60,
+                     c ? m / c : 0, wc ? w / wc : 0, snaps) }' "$d/progress.csv"
     done
   done
   echo

@@ -37,6 +37,10 @@ for f in README.md evaluation.csv parking_lot_success.png parking_lot_lcf.png \
 done
 grep -q "| CoPO | 50 % |" "$TMP/report/README.md" || fail "no generalisation row in the report"
 grep -q "parking_lot_ipo_s0 | 2048 |" "$TMP/report/README.md" || fail "no run row in the report"
+# Training success over the last 2 % of env steps (the authors' window): here only iteration 2.
+last=$(tail -n 1 "$TMP/sweep/parking_lot_ipo_s0/progress.csv" | cut -d, -f5 | awk '{ printf("%.3f", $1) }')
+grep -Eq "parking_lot_ipo_s0 \| 2048 \| [0-9]+h[0-9]{2}m \| [0-9.]+ \| $last \|" "$TMP/report/README.md" \
+  || fail "training success of the last 2 % is not iteration 2's $last: $(grep parking_lot_ipo_s0 "$TMP/report/README.md")"
 [ "$(cut -d, -f1 "$TMP/report/test_curves/parking_lot_ipo_s0.csv" | tr '\n' ' ')" = "env_steps 1024 2048 " ] \
   || fail "test curve rows: $(cat "$TMP/report/test_curves/parking_lot_ipo_s0.csv")"
 grep -Eq "parking_lot_ipo_s0 \| 2048 \| .* \| [0-9.]+ \(1k, 2k\) \|" "$TMP/report/README.md" \
