@@ -66,6 +66,28 @@ test_curve() {
   echo "$key" > "$name.key"
   rm -rf "$(dirname "$tmp")"
 }
+# Evaluation of run $1's final checkpoint (label $2; trajectory figure $3 unless empty), appended
+# to $EVAL. Kept from an earlier report in OUT/evaluations/ when the checkpoint's content, the
+# label, the episodes and the fractions are the same: copo_eval is deterministic, and re-evaluating
+# every run each time took 12 of the report's minutes.
+final_evaluation() {
+  local d="$1" label="$2" picture="$3" name key tmp extra=()
+  mkdir -p "$OUT/evaluations"
+  name="$OUT/evaluations/$(basename "$d")"
+  key="episodes $EPISODES fractions $FRACTIONS label $label picture ${picture:+$(basename "$picture")} checkpoint $(cksum < "$d/checkpoint.bin")"
+  if [ -f "$name.csv" ] && [ -f "$name.key" ] && [ "$(cat "$name.key")" = "$key" ] \
+     && { [ -z "$picture" ] || [ -s "$picture" ]; }; then
+    echo "report: $(basename "$d"): evaluation of an earlier report kept (same checkpoint)" >&2
+  else
+    [ -n "$picture" ] && extra=(--trajectory "$picture" --at 300 --width 1200)
+    tmp="$(mktemp -d)/evaluation.csv"  # a new file: copo_eval writes the header only then
+    "$BUILD/learner/copo_eval" --checkpoint "$d/checkpoint.bin" --episodes "$EPISODES" \
+      --idm-fractions "$FRACTIONS" --label "$label" --csv "$tmp" "${extra[@]}"
+    mv "$tmp" "$name.csv" && rmdir "$(dirname "$tmp")"
+    echo "$key" > "$name.key"
+  fi
+  if [ -f "$EVAL" ]; then tail -n +2 "$name.csv" >> "$EVAL"; else cp "$name.csv" "$EVAL"; fi
+}
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
 for scene in $scenes; do
   curves=() lcf_curves=() test_curves=()
@@ -82,10 +104,9 @@ for scene in $scenes; do
     [ ${#tested[@]} -gt 0 ] && test_curves+=("$(label "$key")=$(IFS=,; echo "${tested[*]}")")
     for d in "${dirs[@]}"; do
       [ -f "$d/checkpoint.bin" ] || continue
-      extra=()
-      [ "$d" = "$first" ] && extra=(--trajectory "$OUT/${scene}_${key}_trajectory.png" --at 300 --width 1200)
-      "$BUILD/learner/copo_eval" --checkpoint "$d/checkpoint.bin" --episodes "$EPISODES" \
-        --idm-fractions "$FRACTIONS" --label "$(label "$key")" --csv "$EVAL" "${extra[@]}"
+      picture=""
+      [ "$d" = "$first" ] && picture="$OUT/${scene}_${key}_trajectory.png"
+      final_evaluation "$d" "$(label "$key")" "$picture"
     done
   done
   if [ ${#lcf_curves[@]} -gt 0 ]; then

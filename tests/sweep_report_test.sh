@@ -45,13 +45,27 @@ grep -Eq "parking_lot_ipo_s0 \| 2048 \| [0-9]+h[0-9]{2}m \| [0-9.]+ \| $last \|"
   || fail "test curve rows: $(cat "$TMP/report/test_curves/parking_lot_ipo_s0.csv")"
 grep -Eq "parking_lot_ipo_s0 \| 2048 \| .* \| [0-9.]+ \(1k, 2k\) \|" "$TMP/report/README.md" \
   || fail "no test success of the last snapshots in the run row"
-# A second report keeps the test curves of unchanged snapshots and redoes them for another count.
+# A second report keeps the evaluations of unchanged checkpoints and the test curves of unchanged
+# snapshots, and redoes both for another episode count or a changed checkpoint.
 cp "$TMP/report/test_curves/parking_lot_ipo_s0.csv" "$TMP/curve_before"
-bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
+cp "$TMP/report/evaluation.csv" "$TMP/evaluation_before"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0,0.5 \
   > "$TMP/log" 2>&1 || fail "second report failed"
 [ "$(grep -c "test curve of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "test curves not kept"
 cmp -s "$TMP/curve_before" "$TMP/report/test_curves/parking_lot_ipo_s0.csv" || fail "kept curve changed"
+[ "$(grep -c "evaluation of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "evaluations not kept"
+cmp -s "$TMP/evaluation_before" "$TMP/report/evaluation.csv" || fail "kept evaluations changed"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "report with other fractions failed"
+grep -q "evaluation of an earlier report kept" "$TMP/log" && fail "evaluation kept for other fractions"
+[ "$(grep -c ',parking_lot,0.5,' "$TMP/report/evaluation.csv")" -eq 0 ] || fail "rows of the old fractions left"
+cp "$TMP/sweep/parking_lot_copo_s0/checkpoint.bin" "$TMP/sweep/parking_lot_ipo_s0/checkpoint.bin"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "report after a changed checkpoint failed"
+grep -q "parking_lot_copo_s0: evaluation of an earlier report kept" "$TMP/log" || fail "unchanged run re-evaluated"
+grep -q "parking_lot_ipo_s0: evaluation of an earlier report kept" "$TMP/log" && fail "changed checkpoint not re-evaluated"
 bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 2 --fractions 0 \
   > "$TMP/log" 2>&1 || fail "third report failed"
 grep -q "test curve of an earlier report kept" "$TMP/log" && fail "test curve kept for another episode count"
+grep -q "evaluation of an earlier report kept" "$TMP/log" && fail "evaluation kept for another episode count"
 echo "sweep and report test passed"
