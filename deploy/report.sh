@@ -86,7 +86,9 @@ final_evaluation() {
     mv "$tmp" "$name.csv" && rmdir "$(dirname "$tmp")"
     echo "$key" > "$name.key"
   fi
-  if [ -f "$EVAL" ]; then tail -n +2 "$name.csv" >> "$EVAL"; else cp "$name.csv" "$EVAL"; fi
+  # The checkpoint column names where it is now (a kept row may come from another run directory).
+  [ -f "$EVAL" ] || head -n 1 "$name.csv" > "$EVAL"
+  awk -F, -v OFS=, -v path="$d/checkpoint.bin" 'NR > 1 { $NF = path; print }' "$name.csv" >> "$EVAL"
 }
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
 for scene in $scenes; do

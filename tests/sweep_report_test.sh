@@ -55,6 +55,14 @@ bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes
 cmp -s "$TMP/curve_before" "$TMP/report/test_curves/parking_lot_ipo_s0.csv" || fail "kept curve changed"
 [ "$(grep -c "evaluation of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "evaluations not kept"
 cmp -s "$TMP/evaluation_before" "$TMP/report/evaluation.csv" || fail "kept evaluations changed"
+# Kept rows name the checkpoint where it is now.
+mv "$TMP/sweep" "$TMP/moved"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/moved" --out "$TMP/report" --episodes 1 --fractions 0,0.5 \
+  > "$TMP/log" 2>&1 || fail "report of moved runs failed"
+[ "$(grep -c "evaluation of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "evaluations of moved runs not kept"
+[ "$(grep -c "$TMP/moved/parking_lot_ipo_s0/checkpoint.bin" "$TMP/report/evaluation.csv")" -eq 2 ] \
+  || fail "kept rows do not name the moved checkpoint: $(cat "$TMP/report/evaluation.csv")"
+mv "$TMP/moved" "$TMP/sweep"
 bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
   > "$TMP/log" 2>&1 || fail "report with other fractions failed"
 grep -q "evaluation of an earlier report kept" "$TMP/log" && fail "evaluation kept for other fractions"
