@@ -44,16 +44,21 @@ label() {
 }
 EVAL="$OUT/evaluation.csv"
 rm -f "$EVAL"
+# Evaluations are kept from an earlier report: NAME.csv is reused when NAME.key holds the same
+# key (what was evaluated, with the checkpoints' cksums; copo_eval is seeded, so a rerun would
+# give the same rows). Re-evaluating every run and snapshot each time took most of the report.
+kept() {  # kept NAME KEY
+  [ -f "$1.csv" ] && [ -f "$1.key" ] && [ "$(cat "$1.key")" = "$2" ]
+}
 # Test success of each snapshot of run $1 (no rule-based vehicles), as OUT/test_curves/RUN.csv
-# with the columns copo_plot reads (env_steps first). Kept from an earlier report when RUN.key
-# shows the same snapshots (names and sizes) and episode count: they take ~35 s each.
+# with the columns copo_plot reads (env_steps first).
 test_curve() {
   local d="$1" tmp name key
   compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
   mkdir -p "$OUT/test_curves"
   name="$OUT/test_curves/$(basename "$d")"
-  key="episodes $EPISODES $(cd "$d/snapshots" && ls -l checkpoint_*.bin | awk '{ printf("%s:%s ", $NF, $5) }')"
-  if [ -f "$name.csv" ] && [ -f "$name.key" ] && [ "$(cat "$name.key")" = "$key" ]; then
+  key="episodes $EPISODES $(cd "$d/snapshots" && for f in checkpoint_*.bin; do printf '%s:%s ' "$f" "$(cksum < "$f")"; done)"
+  if kept "$name" "$key"; then
     echo "report: $(basename "$d"): test curve of an earlier report kept (same snapshots)" >&2
     return 0
   fi
@@ -67,16 +72,13 @@ test_curve() {
   rm -rf "$(dirname "$tmp")"
 }
 # Evaluation of run $1's final checkpoint (label $2; trajectory figure $3 unless empty), appended
-# to $EVAL. Kept from an earlier report in OUT/evaluations/ when the checkpoint's content, the
-# label, the episodes and the fractions are the same: copo_eval is deterministic, and re-evaluating
-# every run each time took 12 of the report's minutes.
+# to $EVAL; kept in OUT/evaluations/.
 final_evaluation() {
   local d="$1" label="$2" picture="$3" name key tmp extra=()
   mkdir -p "$OUT/evaluations"
   name="$OUT/evaluations/$(basename "$d")"
   key="episodes $EPISODES fractions $FRACTIONS label $label picture ${picture:+$(basename "$picture")} checkpoint $(cksum < "$d/checkpoint.bin")"
-  if [ -f "$name.csv" ] && [ -f "$name.key" ] && [ "$(cat "$name.key")" = "$key" ] \
-     && { [ -z "$picture" ] || [ -s "$picture" ]; }; then
+  if kept "$name" "$key" && { [ -z "$picture" ] || [ -s "$picture" ]; }; then
     echo "report: $(basename "$d"): evaluation of an earlier report kept (same checkpoint)" >&2
   else
     [ -n "$picture" ] && extra=(--trajectory "$picture" --at 300 --width 1200)

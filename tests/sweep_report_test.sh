@@ -72,6 +72,15 @@ bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes
   > "$TMP/log" 2>&1 || fail "report after a changed checkpoint failed"
 grep -q "parking_lot_copo_s0: evaluation of an earlier report kept" "$TMP/log" || fail "unchanged run re-evaluated"
 grep -q "parking_lot_ipo_s0: evaluation of an earlier report kept" "$TMP/log" && fail "changed checkpoint not re-evaluated"
+# The IPO run started over with another seed: same snapshot names, other contents; its curve is
+# redone.
+rm -rf "$TMP/sweep/parking_lot_ipo_s0"
+"$BUILD/learner/copo_train" --config "$ROOT/deploy/configs/parking_lot_ipo.pbtxt" --seed 1 --steps 2048 \
+  --snapshot-every 1024 --run-dir "$TMP/sweep/parking_lot_ipo_s0" > "$TMP/log" 2>&1 || fail "retraining failed"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "report after retraining failed"
+grep -q "parking_lot_copo_s0: test curve of an earlier report kept" "$TMP/log" || fail "unchanged curve redone"
+grep -q "parking_lot_ipo_s0: test curve of an earlier report kept" "$TMP/log" && fail "curve of a retrained run kept"
 bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 2 --fractions 0 \
   > "$TMP/log" 2>&1 || fail "third report failed"
 grep -q "test curve of an earlier report kept" "$TMP/log" && fail "test curve kept for another episode count"
