@@ -92,7 +92,10 @@ int main(int argc, char** argv) {
     }
     copo::nn::Mlp<float> policy({collectors[0]->obs_dim(), c.hidden, c.hidden, 4});
     copo::learner::LcfDistribution lcf;
-    Eigen::setNbThreads(1);  // inference on one thread, without allocation
+    // Inference on one thread (Eigen's and oneDNN's OpenMP), leaving the other cores to the
+    // learner and the other actors.
+    Eigen::setNbThreads(1);
+    copo::nn::set_matmul_threads(1);
 
     // The listeners outlive the participant (see copo_learner).
     copo::dds::QueueReader<copo::wire::PolicyUpdate> policies(4);
@@ -131,6 +134,7 @@ int main(int argc, char** argv) {
     auto may_send = [&] { return credit.may_send(actors_alive()); };
     auto last_version_at = Clock::now();
     long bad_policies = 0, env_steps = 0;
+    double busy_s = 0;  // sampling time, for the heartbeat's busy fraction
     auto silent_since = Clock::now();
     const auto start = Clock::now();
     const auto silence = std::chrono::milliseconds(static_cast<long>(learner_silence * 1e3));
@@ -193,7 +197,11 @@ int main(int argc, char** argv) {
       if (!have_policy || !may_send()) continue;
       copo::learner::RolloutCollector& col = *collectors[sequence % collectors.size()];
       copo::learner::Batch b;
+      const auto sample_from = Clock::now();
       col.collect(policy, lcf, b);
+      busy_s += std::chrono::duration<double>(Clock::now() - sample_from).count();
+      heartbeat.set_busy_fraction(busy_s /
+                                  std::chrono::duration<double>(Clock::now() - start).count());
       copo::wire::TrajectoryFragment f = copo::learner::to_fragment(
           b, {run_id, actor_id, sequence, version, c.scene.scene, digest, incarnation});
       // Blocks while the DDS history is full of unacknowledged samples (a learner that is slow to

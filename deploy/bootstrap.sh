@@ -7,6 +7,7 @@ PACKAGES=(
   cmake g++ make pkg-config       # toolchain
   libbullet-dev                   # vehicle physics
   libeigen3-dev                   # linear algebra
+  libdnnl-dev                     # oneDNN: the learner's matmuls (fp32 / bf16, kernels chosen at run time)
   libspdlog-dev                   # logging
   libcli11-dev                    # command-line flags
   libcairo2-dev                   # top-down pictures (PNG)

@@ -6,7 +6,7 @@
 # Usage: deploy/train.sh [--scene S] [--algo A] [--actors N] [--steps N] [--config FILE]
 #          [--run-dir DIR] [--resume RUN_DIR] [--sync] [--max-policy-lag K] [--domain D]
 #          [--fragment-length N] [--scenes-per-actor N] [--seed N] [--secure DIR]
-#          [--snapshot-every N] [--set key=value ...]
+#          [--snapshot-every N] [--learner-threads N] [--set key=value ...]
 #   --scene      roundabout | intersection (default) | tollgate | bottleneck | parking_lot
 #   --algo       copo (default) | ipo | copo_fixed_lcf | mfpo | cl | ccppo
 #   --sync       max_policy_lag 0: strictly on-policy, reproducible from the seed
@@ -14,12 +14,14 @@
 #   --secure     DDS Security with the material in DIR (made by deploy/security/make_certs.sh
 #                DIR when DIR does not exist yet): authenticated, access-controlled, encrypted
 #   --snapshot-every  keep a copy of the checkpoint every N env steps in RUN_DIR/snapshots/
+#   --learner-threads threads of the learner's matrix products (default: the cores not taken by
+#                the actors, at least 1; a synchronous run reproduces for the same count)
 #   --set        scene override (num_agents=20, ...) or top-level config field (seed=3, ...)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
-RESUME="" LAG=4 SCENES=1 SNAPSHOT=0 EXTRA=() SECURE=()
+RESUME="" LAG=4 SCENES=1 SNAPSHOT=0 EXTRA=() SECURE=() LEARNER_THREADS=0
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -34,17 +36,19 @@ while [ $# -gt 0 ]; do
     --fragment-length) need "$@"; FRAGMENT="$2"; shift 2 ;;
     --scenes-per-actor) need "$@"; SCENES="$2"; shift 2 ;;
     --snapshot-every) need "$@"; SNAPSHOT="$2"; shift 2 ;;
+    --learner-threads) need "$@"; LEARNER_THREADS="$2"; shift 2 ;;
     --sync) LAG=0; shift ;;
     --max-policy-lag) need "$@"; LAG="$2"; shift 2 ;;
     --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
     --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
     --secure) need "$@"; SECURE=(--secure "$2"); shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 for v in "--actors:$ACTORS" "--fragment-length:$FRAGMENT" "--domain:$DOMAIN" "--max-policy-lag:$LAG" \
-         "--scenes-per-actor:$SCENES" "--snapshot-every:$SNAPSHOT" ${STEPS:+"--steps:$STEPS"}; do
+         "--scenes-per-actor:$SCENES" "--snapshot-every:$SNAPSHOT" "--learner-threads:$LEARNER_THREADS" \
+         ${STEPS:+"--steps:$STEPS"}; do
   case "${v#*:}" in ''|*[!0-9]*) echo "train.sh: ${v%%:*} needs a whole number, got '${v#*:}'" >&2; exit 2 ;; esac
 done
 [ "$ACTORS" -ge 1 ] || { echo "train.sh: --actors must be at least 1" >&2; exit 2; }
@@ -94,6 +98,13 @@ LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --doma
 [ "$LAG" -eq 0 ] && LEARNER_ARGS+=(--sync-actors "$ACTORS")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
 [ "$SNAPSHOT" -gt 0 ] && LEARNER_ARGS+=(--snapshot-every "$SNAPSHOT")
+# The learner's threads: the cores the actors leave (an oversubscribed OpenMP team waits on its
+# slowest thread), at least one.
+if [ "$LEARNER_THREADS" -eq 0 ]; then
+  LEARNER_THREADS=$(( $(nproc) - ACTORS ))
+  [ "$LEARNER_THREADS" -ge 1 ] || LEARNER_THREADS=1
+fi
+LEARNER_ARGS+=(--threads "$LEARNER_THREADS")
 
 PIDS=()
 cleanup() {

@@ -160,6 +160,8 @@ int main(int argc, char** argv) {
         synchronous ? "synchronous"
                     : "asynchronous, max policy lag " + std::to_string(max_policy_lag),
         gemm_threads);
+    spdlog::info("learner matmuls: {} (precision setting '{}')", trainer.backend_description(),
+                 c.precision);
     copo::learner::GateSettings gs;
     gs.run_id = run_id;
     gs.config_digest = digest;
@@ -182,10 +184,13 @@ int main(int argc, char** argv) {
       std::vector<Part> parts;
       std::vector<long> batch_actors;
       long part_steps = 0;
-      double lag_sum = 0;
+      double lag_sum = 0, idle_s = 0;
       while (part_steps < c.env_steps_per_batch && !copo::stop_requested()) {
         for (const std::string& line : peers.changes(actor_timeout)) spdlog::info("{}", line);
+        const auto wait_from = std::chrono::steady_clock::now();
         auto f = inbox.pop(200ms);
+        idle_s +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wait_from).count();
         if (!f) {
           if (std::chrono::steady_clock::now() - last_wait_log > 10s) {
             spdlog::info("waiting for fragments ({} actors alive, {} rejected so far)",
@@ -243,6 +248,8 @@ int main(int argc, char** argv) {
       x.rejected = gate.total_rejected();
       x.actors_alive = peers.alive(copo::wire::ACTOR, actor_timeout);
       x.policy_lag = parts.empty() ? 0.0 : lag_sum / parts.size();
+      x.idle_s = idle_s;
+      x.actor_busy_fraction = peers.actor_busy_fraction(actor_timeout);
       progress.row(s, x);
       std::printf("%s\n", copo::learner::progress_line(s, x, true).c_str());
       std::fflush(stdout);

@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
   app.add_option("--lcf-deg", c.lcf_init_degrees,
                  "initial (or, with copo_fixed_lcf, fixed) LCF angle");
   app.add_option("--neighbourhood-radius", c.neighbourhood_radius, "d_n in metres");
+  app.add_option("--matmul", c.matmul, "the update's products: onednn | eigen (the reference)")
+      ->check(CLI::IsMember({"onednn", "eigen"}));
+  app.add_option("--precision", c.precision, "oneDNN precision: auto | fp32 | bf16")
+      ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   app.add_option("--config", config_path,
                  "experiment config (protobuf text, deploy/configs/*.pbtxt); "
                  "flags given as well override it");
@@ -83,6 +87,8 @@ int main(int argc, char** argv) {
     COPO_FLAG("--kl-coef", kl_coef)
     COPO_FLAG("--lcf-deg", lcf_init_degrees)
     COPO_FLAG("--neighbourhood-radius", neighbourhood_radius)
+    COPO_FLAG("--matmul", matmul)
+    COPO_FLAG("--precision", precision)
 #undef COPO_FLAG
     c = base;
     for (const auto& kv : overrides) copo::sim::apply_scene_override(c.scene, kv);
@@ -110,6 +116,8 @@ int main(int argc, char** argv) {
         "threads, run dir {}",
         algo, scene, c.scene.num_agents, trainer.collector().obs_dim(), c.max_env_steps,
         c.env_steps_per_batch, gemm_threads, run_dir);
+    spdlog::info("learner matmuls: {} (precision setting '{}')", trainer.backend_description(),
+                 c.precision);
     const auto start = std::chrono::steady_clock::now();
     const long start_steps = trainer.env_steps();
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {

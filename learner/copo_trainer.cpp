@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 
 #include "learner/checkpoint.h"
 #include "learner/experiment_config.h"
@@ -96,6 +97,7 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
     : config_(config),
       collector_(std::make_unique<RolloutCollector>(config)),
       policy_({collector_->obs_dim(), config.hidden, config.hidden, 4}),
+      old_policy_(policy_.sizes()),
       lcf_adam_(2, {config.lcf_lr, 0.9, 0.999, 1e-8}),
       kl_coef_(config.kl_coef),
       rng_(config.seed ^ 0x7EA1ULL) {
@@ -112,21 +114,21 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
     adams_.emplace_back(values_[s].num_params(), nn::Adam<float>::Options{config.lr});
   lcf_.p = std::atanh(config.lcf_init_degrees / 90.0);
   lcf_.q = std::log(config.lcf_init_std);
+  old_policy_ = policy_;
+  // values_ is complete: the backend keeps pointers to its elements.
+  backend_ = make_network_backend(config_, &policy_, &old_policy_, &values_);
 }
 
 void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]) {
-  nn::Mlp<float>::Workspace ws;
   // MFPO / CCPPO critics see their own inputs; the others the observations.
   const bool own = b.critic_obs.size() == 0;
   const Mat<float>& in = own ? b.obs : b.critic_obs;
   const Mat<float>& boot_in = own ? b.bootstrap_obs : b.bootstrap_critic_obs;
-  for (int s = 0; s < 3; ++s) {
-    out[s] = values_[s].forward(in, ws).row(0).transpose();
-    if (boot_in.cols() > 0)
-      boot[s] = values_[s].forward(boot_in, ws).row(0).transpose();
-    else
-      boot[s].resize(0);
-  }
+  backend_->values_forward(in, 3, out);
+  if (boot_in.cols() > 0)
+    backend_->values_forward(boot_in, 3, boot);
+  else
+    for (int s = 0; s < 3; ++s) boot[s].resize(0);
 }
 
 IterationStats CopoTrainer::train_iteration() {
@@ -202,14 +204,49 @@ void append_batch(Batch& dst, const Batch& src) {
   m.episodes += src.metrics.episodes;
 }
 
+namespace {
+
+// Median and 99th percentile of |exp(logp - base) - 1|.
+std::pair<double, double> ratio_deviation(const Vec<float>& logp, const Vec<float>& base) {
+  std::vector<double> d(static_cast<size_t>(logp.size()));
+  for (int j = 0; j < logp.size(); ++j)
+    d[j] = std::abs(std::exp(double(logp(j)) - double(base(j))) - 1.0);
+  if (d.empty()) return {0.0, 0.0};
+  auto at = [&](double q) {
+    const size_t k = std::min(d.size() - 1, static_cast<size_t>(q * double(d.size() - 1) + 0.5));
+    std::nth_element(d.begin(), d.begin() + k, d.end());
+    return d[k];
+  };
+  const double p50 = at(0.5), p99 = at(0.99);
+  return {p50, p99};
+}
+
+}  // namespace
+
 IterationStats CopoTrainer::update(const Batch& b) {
   IterationStats st;
   const int n = b.size();
   if (n == 0) return st;
   const bool copo = config_.uses_lcf();
-  const nn::Mlp<float> old_policy = policy_;
-  nn::Mlp<float>::Workspace ws;
-  const Mat<float> old_out = policy_.forward(b.obs, ws);
+  // Every update starts from the networks as they are now (steps, restores, copies).
+  old_policy_ = policy_;
+  backend_->load(PolicyNet::kCurrent);
+  backend_->load(PolicyNet::kOld);
+  backend_->load_values();
+  const Mat<float> old_out = backend_->forward(PolicyNet::kCurrent, b.obs);
+
+  // The ratio's base. fp32: the actors' behaviour log-probabilities (their fp32 forward equals
+  // ours to float rounding). bf16: the learner's own log-probabilities of the same policy
+  // (decoupled PPO's proximal policy), so that the ratio starts at 1 instead of at the bf16
+  // rounding of the outputs; each sample's term is then weighted by pi_proximal / pi_behaviour,
+  // which keeps the off-policy correction of asynchronous sampling.
+  Vec<float> logp_base = b.logp, weight_values;
+  const Vec<float>* weights = nullptr;
+  if (backend_->bf16()) {
+    logp_base = gaussian_log_prob<float>(old_out, b.actions);
+    weight_values = (logp_base - b.logp).array().exp();
+    weights = &weight_values;
+  }
 
   Vec<float> v[3], vb[3];
   predict_values(b, v, vb);
@@ -240,8 +277,7 @@ IterationStats CopoTrainer::update(const Batch& b) {
   const int streams = copo ? 3 : 1;
   double kl_sum = 0.0, clip_sum = 0.0, ploss_sum = 0.0, vloss_sum[3] = {0, 0, 0};
   int minibatches = 0;
-  Mat<float> d_out;
-  Vec<float> d_v;
+  bool first_minibatch = true;
   for (int epoch = 0; epoch < config_.sgd_epochs; ++epoch) {
     shuffle(idx, rng_);
     const bool last_epoch = epoch + 1 == config_.sgd_epochs;
@@ -252,22 +288,32 @@ IterationStats CopoTrainer::update(const Batch& b) {
           b.critic_obs.size() == 0 ? obs : gather_cols(b.critic_obs, idx, begin, end);
       const Mat<float> act = gather_cols(b.actions, idx, begin, end);
       const Mat<float> old = gather_cols(old_out, idx, begin, end);
-      const Vec<float> logp_b = gather(b.logp, idx, begin, end), a = gather(adv, idx, begin, end);
-      policy_.zero_grad();
-      const PolicyLossStats ps = ppo_policy_loss<float>(policy_.forward(obs, ws), old, act, logp_b,
-                                                        a, config_.clip, kl_coef_, d_out);
-      policy_.backward(d_out, ws);
+      const Vec<float> logp_b = gather(logp_base, idx, begin, end),
+                       a = gather(adv, idx, begin, end);
+      const Vec<float> w = weights ? gather(*weights, idx, begin, end) : Vec<float>();
+      PolicyLossStats ps;
+      backend_->gradient(PolicyNet::kCurrent, obs, [&](const Mat<float>& out, int, Mat<float>& d) {
+        if (first_minibatch) {
+          const Vec<float> logp = gaussian_log_prob<float>(out, act);
+          std::tie(st.ratio_dev_p50, st.ratio_dev_p99) = ratio_deviation(logp, logp_b);
+          st.behaviour_ratio_dev_p99 =
+              ratio_deviation(logp, gather(b.logp, idx, begin, end)).second;
+        }
+        ps = ppo_policy_loss<float>(out, old, act, logp_b, a, config_.clip, kl_coef_, d,
+                                    weights ? &w : nullptr);
+      });
+      first_minibatch = false;
       adams_[0].step(policy_.params(), policy_.grads());
-      for (int s = 0; s < streams; ++s) {
-        values_[s].zero_grad();
-        const Vec<float> pred = values_[s].forward(critic_in, ws).row(0).transpose();
-        const double vl =
-            clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
-                                      gather(t[s].targets, idx, begin, end), config_.vf_clip, d_v);
-        values_[s].backward(d_v.transpose(), ws);
-        adams_[1 + s].step(values_[s].params(), values_[s].grads());
-        if (last_epoch) vloss_sum[s] += vl;
-      }
+      backend_->load(PolicyNet::kCurrent);
+      backend_->values_gradient(
+          critic_in, streams, [&](int s, const Vec<float>& pred, Vec<float>& d_v) {
+            const double vl = clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
+                                                        gather(t[s].targets, idx, begin, end),
+                                                        config_.vf_clip, d_v);
+            if (last_epoch) vloss_sum[s] += vl;
+          });
+      for (int s = 0; s < streams; ++s) adams_[1 + s].step(values_[s].params(), values_[s].grads());
+      backend_->load_values();
       if (last_epoch) {
         kl_sum += ps.mean_kl;
         clip_sum += ps.clip_fraction;
@@ -286,8 +332,8 @@ IterationStats CopoTrainer::update(const Batch& b) {
 
   if (config_.algorithm == Algorithm::kCopo && config_.lcf_epochs > 0) {
     const Vec<float> adv_g = standardize(t[kGlobal].advantages);
-    st.lcf_s = update_lcf(b, old_policy, t[kIndividual].advantages, t[kNeighbourhood].advantages,
-                          adv_g, m, s_d);
+    st.lcf_s = update_lcf(b, logp_base, weights, t[kIndividual].advantages,
+                          t[kNeighbourhood].advantages, adv_g, m, s_d);
   }
   st.has_lcf = config_.uses_lcf();
   if (st.has_lcf) {
@@ -297,14 +343,47 @@ IterationStats CopoTrainer::update(const Batch& b) {
   return st;
 }
 
-double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
-                               const Vec<float>& adv_i, const Vec<float>& adv_n,
-                               const Vec<float>& adv_g_std, double m, double s_d) {
+std::vector<float> CopoTrainer::surrogate_gradient(const Mat<float>& obs, const Mat<float>& actions,
+                                                   const Vec<float>& logp_base,
+                                                   const Vec<float>* weights,
+                                                   const Vec<float>& advantages) {
+  const int n = static_cast<int>(obs.cols());
+  backend_->gradient(
+      PolicyNet::kCurrent, obs, [&](const Mat<float>& out, int begin, Mat<float>& d) {
+        const int len = static_cast<int>(out.cols());
+        const Vec<float> w = weights ? Vec<float>(weights->segment(begin, len)) : Vec<float>();
+        ppo_policy_loss<float>(out, out, actions.middleCols(begin, len),
+                               logp_base.segment(begin, len), advantages.segment(begin, len),
+                               config_.clip, 0.0, d, weights ? &w : nullptr);
+        // The loss above is the mean over this chunk; the gradient is of the mean over all n.
+        if (len != n) d *= static_cast<float>(len) / static_cast<float>(n);
+      });
+  std::vector<float> g(policy_.grads().begin(), policy_.grads().end());
+  for (float& x : g) x = -x;  // the loss is the negative surrogate
+  return g;
+}
+
+std::vector<float> CopoTrainer::old_log_prob_gradient(const Mat<float>& obs,
+                                                      const Mat<float>& actions,
+                                                      const Vec<float>* weights) {
+  const int n = static_cast<int>(obs.cols());
+  const Vec<float> none;
+  backend_->gradient(PolicyNet::kOld, obs, [&](const Mat<float>& out, int begin, Mat<float>& d) {
+    log_prob_output_gradient<float>(out, actions, weights ? *weights : none, begin, n, d);
+  });
+  return {old_policy_.grads().begin(), old_policy_.grads().end()};
+}
+
+double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
+                               const Vec<float>* weights, const Vec<float>& adv_i,
+                               const Vec<float>& adv_n, const Vec<float>& adv_g_std, double m,
+                               double s_d) {
   if (config_.per_sample_lcf_gradient())
-    return update_lcf_per_sample(b, old_policy, adv_i, adv_n, adv_g_std, s_d);
+    return update_lcf_per_sample(b, logp_base, weights, adv_i, adv_n, adv_g_std, s_d);
   const int n = b.size();
-  const double s =
-      lcf_meta_scale<float>(old_policy, policy_, b.obs, b.actions, b.logp, adv_g_std, config_.clip);
+  // s = g1 . g2 (learner/lcf_update.h).
+  const double s = dot(surrogate_gradient(b.obs, b.actions, logp_base, weights, adv_g_std),
+                       old_log_prob_gradient(b.obs, b.actions, nullptr));
   // Ascend s * d mean(A_hat) / d(p, q) with Adam: minimise -s * mean(A_hat).
   std::vector<int> idx(n);
   std::iota(idx.begin(), idx.end(), 0);
@@ -328,12 +407,12 @@ double CopoTrainer::update_lcf(const Batch& b, const nn::Mlp<float>& old_policy,
   return s;
 }
 
-double CopoTrainer::update_lcf_per_sample(const Batch& b, const nn::Mlp<float>& old_policy,
-                                          const Vec<float>& adv_i, const Vec<float>& adv_n,
-                                          const Vec<float>& adv_g_std, double s_d) {
+double CopoTrainer::update_lcf_per_sample(const Batch& b, const Vec<float>& logp_base,
+                                          const Vec<float>* weights, const Vec<float>& adv_i,
+                                          const Vec<float>& adv_n, const Vec<float>& adv_g_std,
+                                          double s_d) {
   const int n = b.size();
-  const std::vector<float> g1 =
-      surrogate_gradient<float>(policy_, b.obs, b.actions, b.logp, adv_g_std, config_.clip);
+  const std::vector<float> g1 = surrogate_gradient(b.obs, b.actions, logp_base, weights, adv_g_std);
   // Each sample's dA_hat/dmu and dA_hat/dsigma at the LCF its agent actually drew, u = mu + sigma
   // eps (the policy was updated with that u's angle).
   const double mu = lcf_.mean(), sigma = lcf_.stddev(), half_pi = 0.5 * kPi;
@@ -354,10 +433,12 @@ double CopoTrainer::update_lcf_per_sample(const Batch& b, const nn::Mlp<float>& 
   double mean_d_mu = 0.0;
   for (size_t begin = 0; begin < idx.size(); begin += config_.minibatch) {
     const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
-    const auto [g_mu, g_sigma] = per_sample_lcf_gradient<float>(
-        g1, old_policy, gather_cols(b.obs, idx, begin, end),
-        gather_cols(b.actions, idx, begin, end), gather(d_mu, idx, begin, end),
-        gather(d_sigma, idx, begin, end));
+    const Mat<float> obs = gather_cols(b.obs, idx, begin, end);
+    const Mat<float> act = gather_cols(b.actions, idx, begin, end);
+    const Vec<float> w_mu = gather(d_mu, idx, begin, end),
+                     w_sigma = gather(d_sigma, idx, begin, end);
+    const double g_mu = dot(g1, old_log_prob_gradient(obs, act, &w_mu));
+    const double g_sigma = dot(g1, old_log_prob_gradient(obs, act, &w_sigma));
     grads.emplace_back(g_mu * lcf_.dmean_dp(), g_sigma * lcf_.dstd_dq());
     mean_d_mu += g_mu;
   }

@@ -10,6 +10,7 @@
 #include "common/nn/mlp.h"
 #include "common/proto/checkpoint.pb.h"
 #include "learner/lcf.h"
+#include "learner/network_backend.h"
 #include "learner/rollout.h"
 #include "learner/train_config.h"
 
@@ -25,6 +26,10 @@ struct IterationStats {
   bool has_lcf = false;  // the algorithm draws LCFs (CoPO); else the lcf_* fields stay 0
   double lcf_mean_deg = 0, lcf_std_deg = 0, lcf_s = 0;
   double sample_seconds = 0, update_seconds = 0;
+  // |ratio - 1| at the first minibatch of the update (before any step): median and 99th
+  // percentile of the ratio the loss uses, and the 99th percentile against the actors'
+  // behaviour log-probabilities (they differ in bf16, where the loss uses the learner's own).
+  double ratio_dev_p50 = 0, ratio_dev_p99 = 0, behaviour_ratio_dev_p99 = 0;
 };
 
 // Appends src to dst (segments and bootstrap indices re-based, metrics and env steps added).
@@ -68,6 +73,9 @@ class CopoTrainer {
   IterationStats train_on(const Batch& batch);
 
   const TrainConfig& config() const { return config_; }
+  // Where the update's products run, e.g. "onednn bf16 (isa avx512_core_bf16, kernel ...)".
+  std::string backend_description() const { return backend_->describe(); }
+  bool bf16() const { return backend_->bf16(); }
   nn::Mlp<float>& policy() { return policy_; }
   nn::Mlp<float>& value(int stream) { return values_[stream]; }
   LcfDistribution& lcf() { return lcf_; }
@@ -85,21 +93,32 @@ class CopoTrainer {
 
  private:
   void predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]);
-  double update_lcf(const Batch& b, const nn::Mlp<float>& old_policy, const Vec<float>& adv_i,
-                    const Vec<float>& adv_n, const Vec<float>& adv_g_std, double m, double s_d);
-  double update_lcf_per_sample(const Batch& b, const nn::Mlp<float>& old_policy,
-                               const Vec<float>& adv_i, const Vec<float>& adv_n,
-                               const Vec<float>& adv_g_std, double s_d);
+  // The LCF step; logp_base and weights are those of the policy loss (see update()).
+  double update_lcf(const Batch& b, const Vec<float>& logp_base, const Vec<float>* weights,
+                    const Vec<float>& adv_i, const Vec<float>& adv_n, const Vec<float>& adv_g_std,
+                    double m, double s_d);
+  double update_lcf_per_sample(const Batch& b, const Vec<float>& logp_base,
+                               const Vec<float>* weights, const Vec<float>& adv_i,
+                               const Vec<float>& adv_n, const Vec<float>& adv_g_std, double s_d);
+  // g1: the gradient of the mean clipped surrogate at the current policy over (obs, actions).
+  std::vector<float> surrogate_gradient(const Mat<float>& obs, const Mat<float>& actions,
+                                        const Vec<float>& logp_base, const Vec<float>* weights,
+                                        const Vec<float>& advantages);
+  // The gradient of mean_j w_j log pi_old(a_j | o_j) (w_j = 1 without weights).
+  std::vector<float> old_log_prob_gradient(const Mat<float>& obs, const Mat<float>& actions,
+                                           const Vec<float>* weights);
 
   TrainConfig config_;
   std::unique_ptr<RolloutCollector> collector_;
   nn::Mlp<float> policy_;
+  nn::Mlp<float> old_policy_;  // the policy at the start of an update (the LCF step's theta_old)
   std::vector<nn::Mlp<float>> values_;
   std::vector<nn::Adam<float>> adams_;  // policy, then the three value nets
   LcfDistribution lcf_;
   nn::Adam<double> lcf_adam_;
   double kl_coef_;
   Rng rng_;
+  std::unique_ptr<NetworkBackend> backend_;
   long env_steps_ = 0, agent_steps_ = 0, iteration_ = 0;
   Batch batch_;
 };

@@ -31,7 +31,9 @@
   X(lcf_epochs) \
   X(lcf_init_degrees) \
   X(lcf_init_std) \
-  X(lcf_gradient)
+  X(lcf_gradient) \
+  X(matmul) \
+  X(precision)
 // clang-format on
 
 namespace copo::learner {

@@ -1,5 +1,7 @@
 #include "learner/heartbeat.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 namespace copo::learner {
@@ -28,6 +30,7 @@ void HeartbeatPublisher::send(bool finished) {
   h.policy_version(version_.load());
   h.fragments_sent(fragments_.load());
   h.env_steps_per_s(rate_.load());
+  h.busy_fraction(busy_.load());
   h.finished(finished);
   writer_->write(&h);  // best effort: the next one replaces a lost one
 }
@@ -99,6 +102,20 @@ std::vector<PeerStatus> PeerMonitor::peers() const {
   std::vector<PeerStatus> out;
   for (const auto& [key, p] : peers_) out.push_back(p);
   return out;
+}
+
+double PeerMonitor::actor_busy_fraction(std::chrono::milliseconds timeout) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto now = Clock::now();
+  double sum = 0;
+  int n = 0;
+  for (const auto& [key, p] : peers_) {
+    if (p.role != wire::ACTOR || now - p.last_heard > timeout) continue;
+    const double f = p.last.busy_fraction();
+    sum += std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : 0.0;
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
 }
 
 std::vector<std::string> PeerMonitor::changes(std::chrono::milliseconds timeout) {

@@ -31,6 +31,7 @@ class HeartbeatPublisher {
   void set_policy_version(uint64_t v) { version_ = v; }
   void set_fragments_sent(uint64_t n) { fragments_ = n; }
   void set_env_steps_per_s(double r) { rate_ = r; }
+  void set_busy_fraction(double f) { busy_ = f; }
   // Stops the thread and sends a last heartbeat with `finished` set several times (the topic is
   // best-effort), so that actors learn the run is over rather than that the learner is gone.
   void finish();
@@ -43,7 +44,7 @@ class HeartbeatPublisher {
   wire::Heartbeat base_;
   std::chrono::milliseconds period_;
   std::atomic<uint64_t> version_{0}, fragments_{0};
-  std::atomic<double> rate_{0.0};
+  std::atomic<double> rate_{0.0}, busy_{0.0};
   std::mutex mu_;
   std::condition_variable cv_;
   bool stopping_ = false;
@@ -76,6 +77,9 @@ class PeerMonitor : public eprosima::fastdds::dds::DataReaderListener {
   // Heartbeats ignored because of a foreign run id, config digest or schema version.
   long foreign() const;
   std::vector<PeerStatus> peers() const;
+  // Mean busy fraction of the actors heard from within `timeout` (0 when none); out-of-range
+  // values from a peer count as 0 or 1.
+  double actor_busy_fraction(std::chrono::milliseconds timeout) const;
 
  private:
   std::string run_id_;

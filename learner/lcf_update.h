@@ -12,6 +12,26 @@
 
 namespace copo::learner {
 
+// d/d(out) of sum_j w_j log pi(a_j | o_j) / n for the outputs `out` of batch columns
+// [begin, begin + out.cols()) (w_j = 1 when `weights` is empty; n the whole batch's size).
+template <typename S>
+void log_prob_output_gradient(const Mat<S>& out, const Mat<S>& actions, const Vec<S>& weights,
+                              int begin, int n, Mat<S>& d) {
+  const int cols = static_cast<int>(out.cols()), a_dim = static_cast<int>(actions.rows());
+  d.resize(out.rows(), cols);
+  for (int c = 0; c < cols; ++c) {
+    const int j = begin + c;
+    // w = 1 keeps the unweighted gradient bit for bit what it was before weights existed.
+    const S w = weights.size() == 0 ? S(1) : weights(j);
+    for (int k = 0; k < a_dim; ++k) {
+      const S inv_var = std::exp(S(-2) * out(a_dim + k, c));
+      const S diff = actions(k, j) - out(k, c);
+      d(k, c) = w * diff * inv_var / S(n);
+      d(a_dim + k, c) = w * (diff * diff * inv_var - S(1)) / S(n);
+    }
+  }
+}
+
 // Gradient of mean_i w_i log pi(a_i | o_i) in the policy's parameters (w_i = 1 when `weights` is
 // empty).
 template <typename S>
@@ -20,18 +40,8 @@ std::vector<S> weighted_log_prob_gradient(nn::Mlp<S> policy, const Mat<S>& obs,
   typename nn::Mlp<S>::Workspace ws;
   policy.zero_grad();
   const Mat<S> out = policy.forward(obs, ws);
-  const int n = static_cast<int>(obs.cols()), a_dim = static_cast<int>(actions.rows());
-  Mat<S> d(out.rows(), n);
-  for (int j = 0; j < n; ++j) {
-    // w = 1 keeps the unweighted gradient bit for bit what it was before weights existed.
-    const S w = weights.size() == 0 ? S(1) : weights(j);
-    for (int k = 0; k < a_dim; ++k) {
-      const S inv_var = std::exp(S(-2) * out(a_dim + k, j));
-      const S diff = actions(k, j) - out(k, j);
-      d(k, j) = w * diff * inv_var / S(n);
-      d(a_dim + k, j) = w * (diff * diff * inv_var - S(1)) / S(n);
-    }
-  }
+  Mat<S> d;
+  log_prob_output_gradient<S>(out, actions, weights, 0, static_cast<int>(obs.cols()), d);
   policy.backward(d, ws);
   return {policy.grads().begin(), policy.grads().end()};
 }

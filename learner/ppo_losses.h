@@ -16,11 +16,13 @@ struct PolicyLossStats {
 };
 
 // out / old_out: (2A x B) outputs of the current and the old policy; actions (A x B);
-// logp_behaviour, advantages: (B). Writes dL/d(out) to d_out.
+// logp_behaviour, advantages: (B). Writes dL/d(out) to d_out. With `weights` (B, constants) each
+// sample's surrogate term is scaled by its weight: decoupled PPO, where logp_behaviour is then a
+// proximal policy's and the weight pi_proximal / pi_behaviour.
 template <typename S>
 PolicyLossStats ppo_policy_loss(const Mat<S>& out, const Mat<S>& old_out, const Mat<S>& actions,
                                 const Vec<S>& logp_behaviour, const Vec<S>& advantages, double clip,
-                                double kl_coef, Mat<S>& d_out) {
+                                double kl_coef, Mat<S>& d_out, const Vec<S>* weights = nullptr) {
   const int a_dim = static_cast<int>(actions.rows());
   const int n = static_cast<int>(actions.cols());
   const Vec<S> logp = gaussian_log_prob<S>(out, actions);
@@ -30,7 +32,7 @@ PolicyLossStats ppo_policy_loss(const Mat<S>& out, const Mat<S>& old_out, const 
   const S inv_n = S(1) / S(n);
   for (int j = 0; j < n; ++j) {
     const S rho = std::exp(logp(j) - logp_behaviour(j));
-    const S adv = advantages(j);
+    const S adv = weights ? (*weights)(j)*advantages(j) : advantages(j);
     const S clipped = std::min(std::max(rho, S(1 - clip)), S(1 + clip));
     const S unclipped_term = rho * adv, clipped_term = clipped * adv;
     // d surrogate / d logp: rho A when the unclipped term is the minimum (or the ratio is inside

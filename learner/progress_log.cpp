@@ -17,7 +17,8 @@ ProgressLog::ProgressLog(const std::string& path, bool append) : path_(path) {
             "max_step_rate,episode_reward_mean,lcf_mean_deg,lcf_std_deg,kl,kl_coef,policy_loss,"
             "value_loss_individual,value_loss_neighbourhood,value_loss_global,lcf_s,samples_per_s,"
             "env_steps_per_s,sample_s,update_s,elapsed_s,num_agents,fragments,rejected,"
-            "actors_alive,policy_lag\n";
+            "actors_alive,policy_lag,ratio_dev_p50,ratio_dev_p99,behaviour_ratio_dev_p99,"
+            "learner_idle_s,actor_busy_fraction\n";
 }
 
 void ProgressLog::row(const IterationStats& s, const ProgressExtras& x) {
@@ -33,7 +34,9 @@ void ProgressLog::row(const IterationStats& s, const ProgressExtras& x) {
        << ',' << s.value_loss[2] << ',' << s.lcf_s << ',' << s.batch_agent_steps / iter_s << ','
        << x.env_steps_per_s << ',' << s.sample_seconds << ',' << s.update_seconds << ','
        << x.elapsed_s << ',' << x.num_agents << ',' << x.fragments << ',' << x.rejected << ','
-       << x.actors_alive << ',' << x.policy_lag << '\n';
+       << x.actors_alive << ',' << x.policy_lag << ',' << s.ratio_dev_p50 << ',' << s.ratio_dev_p99
+       << ',' << s.behaviour_ratio_dev_p99 << ',' << x.idle_s << ',' << x.actor_busy_fraction
+       << '\n';
   out_.flush();
   if (!out_) throw std::runtime_error("cannot write " + path_);
 }

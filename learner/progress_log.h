@@ -18,6 +18,10 @@ struct ProgressExtras {
   long fragments = 0, rejected = 0;  // totals so far
   int actors_alive = 0;
   double policy_lag = 0;  // mean versions behind over this batch's fragments
+  // Seconds of this iteration the learner waited for fragments (the rest it was busy: the
+  // update, assembling the batch, publishing, checkpoints). copo_train: 0, it samples itself.
+  double idle_s = 0;
+  double actor_busy_fraction = 0;  // mean over the alive actors, from their heartbeats
 };
 
 class ProgressLog {

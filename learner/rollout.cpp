@@ -156,6 +156,11 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   std::vector<const sim::AgentStep*> alive;
   std::vector<float> critic_buf(critic_dim_);
   if (!episode_running_) start_episode(lcf);
+  const bool fast = config_.matmul == "onednn";
+  if (fast && !fast_policy_)
+    fast_policy_ = std::make_unique<nn::DnnlMlp>(policy, nn::Precision::kFp32);
+  else if (fast)
+    fast_policy_->load(policy);
 
   // Per-step buffers that keep their capacity across steps.
   std::vector<float> x_buf, sampled, logps;
@@ -180,7 +185,8 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
     sampled.resize(2 * static_cast<size_t>(n));
     logps.resize(n);
     if (n > 0) {
-      const auto out_policy = policy.infer(x, ws_);
+      const Eigen::Map<const Mat<float>> out_policy(
+          fast ? fast_policy_->forward(x_buf.data(), n) : policy.infer(x, ws_).data(), 4, n);
       for (int col = 0; col < n; ++col) {
         double logp = 0.0;
         for (int k = 0; k < 2; ++k) {

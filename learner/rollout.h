@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/nn/dnnl_mlp.h"
 #include "common/nn/mlp.h"
 #include "common/random.h"
 #include "learner/gaussian_policy.h"
@@ -116,6 +117,9 @@ class RolloutCollector {
   bool episode_running_ = false;
   std::unordered_map<sim::AgentId, Pending> pending_;
   nn::Mlp<float>::Workspace ws_;
+  // Inference through oneDNN in fp32 (matmul "onednn"; tests/bench/copo_learner_bench measures
+  // it ~4x faster than Eigen's for a scene's agents); created at the first collect().
+  std::unique_ptr<nn::DnnlMlp> fast_policy_;
   // Column buffers grown while collecting, copied into the Batch at the end.
   std::vector<float> obs_, actions_, logp_, rewards_[3], lcf_, boot_, critic_, boot_critic_,
       position_;

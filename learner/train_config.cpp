@@ -69,6 +69,12 @@ void validate(const TrainConfig& c) {
   require(std::isfinite(c.lcf_init_std) && c.lcf_init_std > 0, "lcf_init_std", "must be positive");
   require(c.lcf_gradient == "product_of_means" || c.lcf_gradient == "per_sample", "lcf_gradient",
           "must be product_of_means or per_sample, got '" + c.lcf_gradient + "'");
+  require(c.matmul == "onednn" || c.matmul == "eigen", "matmul",
+          "must be onednn or eigen, got '" + c.matmul + "'");
+  require(c.precision == "auto" || c.precision == "fp32" || c.precision == "bf16", "precision",
+          "must be auto, fp32 or bf16, got '" + c.precision + "'");
+  require(c.matmul == "onednn" || c.precision != "bf16", "precision",
+          "bf16 needs matmul: \"onednn\" (the Eigen reference is fp32)");
 }
 
 }  // namespace copo::learner

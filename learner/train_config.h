@@ -42,6 +42,10 @@ struct TrainConfig {
   // or "per_sample" (learner/lcf_update.h says how they differ).
   std::string lcf_gradient = "product_of_means";
   bool per_sample_lcf_gradient() const { return lcf_gradient == "per_sample"; }
+  // The learner's matrix products: "onednn" or "eigen" (the fp32 reference); oneDNN's precision
+  // "auto", "fp32" or "bf16" (common/nn/dnnl_gemm.h). Actors sample in fp32 either way.
+  std::string matmul = "onednn";
+  std::string precision = "auto";
 
   double mean_field_radius = 10.0;  // MFPO neighbours
   double concat_radius = 40.0;      // CCPPO neighbours

@@ -18,6 +18,8 @@ gtest_discover_tests(copo_sim_tests DISCOVERY_TIMEOUT 60)
 add_executable(copo_learner_tests
   nn_test.cpp
   nn_inference_test.cpp
+  dnnl_mlp_test.cpp
+  network_backend_test.cpp
   ppo_losses_test.cpp
   gae_test.cpp
   copo_trainer_test.cpp

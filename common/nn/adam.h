@@ -4,7 +4,10 @@
 #include <cmath>
 #include <span>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
+
+#include "common/nn/vector_kernels.h"
 
 namespace copo::nn {
 
@@ -28,6 +31,13 @@ class Adam {
     const double c1 = 1.0 - std::pow(b1, static_cast<double>(t_));
     const double c2 = 1.0 - std::pow(b2, static_cast<double>(t_));
     const double lr = options_.lr;
+    if constexpr (std::is_same_v<Scalar, float>) {
+      // The same formula at the CPU's vector width (the learner steps ~360 k parameters per
+      // minibatch).
+      adam_update(params.data(), grads.data(), m_.data(), v_.data(), m_.size(), lr, b1, b2, c1, c2,
+                  options_.eps);
+      return;
+    }
     for (size_t i = 0; i < m_.size(); ++i) {
       const double g = grads[i];
       m_[i] = b1 * m_[i] + (1.0 - b1) * g;

@@ -1,14 +1,21 @@
-// copo_learner_bench: one full CoPO iteration (policy + 3 value nets, 5 epochs of 512-sample
-// minibatches, the LCF step) on a synthetic batch of 1024 env steps x 40 agents, against a float
-// GEMM of the same shapes measured in the same run. Prints one JSON object per thread count.
+// copo_learner_bench: one full CoPO update (policy + 3 value nets, 5 epochs of 512-sample
+// minibatches, the LCF step) on a synthetic batch of 1024 env steps x 40 agents, in one run:
+// the default configuration (oneDNN, precision "auto"), oneDNN fp32, and the Eigen fp32
+// reference; the update's achieved matmul GFLOP/s against oneDNN matmuls of the same shapes and
+// precision timed alone (peak_gflops); and actor inference (one agent batch) on Eigen and oneDNN.
+// Prints one JSON object.
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <fstream>
+#include <string>
 
 #include "common/logging.h"
+#include "common/nn/dnnl_mlp.h"
 #include "learner/copo_trainer.h"
+#include "learner/gemm_threads.h"
 
 namespace {
 
@@ -16,6 +23,11 @@ using Clock = std::chrono::steady_clock;
 using copo::learner::Batch;
 using copo::learner::Mat;
 using copo::learner::Vec;
+namespace nn = copo::nn;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 Batch synthetic_batch(int env_steps, int agents, int obs_dim, copo::Rng& rng) {
   Batch b;
@@ -38,51 +50,130 @@ Batch synthetic_batch(int env_steps, int agents, int obs_dim, copo::Rng& rng) {
   return b;
 }
 
-// Multiply-accumulates of one forward pass of an MLP.
-double macs(const std::vector<int>& sizes) {
-  double m = 0;
-  for (size_t k = 0; k + 1 < sizes.size(); ++k) m += double(sizes[k]) * sizes[k + 1];
-  return m;
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
 }
 
-// GFLOP/s of Eigen float GEMMs with the training shapes (a 512-sample minibatch through the
-// hidden layers, forward and both backward products).
-double gemm_peak(int obs_dim, int hidden, int mb, double seconds) {
-  Mat<float> w1 = Mat<float>::Random(hidden, obs_dim), w2 = Mat<float>::Random(hidden, hidden);
-  Mat<float> x = Mat<float>::Random(obs_dim, mb), h = Mat<float>::Random(hidden, mb), y(hidden, mb),
-             g(hidden, hidden);
-  double flops = 0;
+struct UpdateTiming {
+  double seconds = 0;
+  double gflop = 0;  // matmul work of one update (oneDNN paths)
+  std::string backend;
+};
+
+// The second of two updates (the first warms up the primitives and the caches).
+UpdateTiming time_update(copo::learner::TrainConfig c, const Batch& batch) {
+  copo::learner::CopoTrainer trainer(c);
+  trainer.update(batch);
+  UpdateTiming t;
+  const uint64_t f0 = nn::gemm_flops();
   const auto t0 = Clock::now();
-  int reps = 0;
-  while (std::chrono::duration<double>(Clock::now() - t0).count() < seconds || reps < 3) {
-    y.noalias() = w1 * x;
-    y.noalias() += w2 * h;
-    g.noalias() = y * h.transpose();
-    h.noalias() = w2.transpose() * y;
-    h *= 1e-3f;
-    flops += 2.0 * (double(hidden) * obs_dim * mb + 3.0 * double(hidden) * hidden * mb);
-    ++reps;
-  }
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  return flops / s / 1e9;
+  trainer.update(batch);
+  t.seconds = seconds_since(t0);
+  t.gflop = double(nn::gemm_flops() - f0) / 1e9;
+  t.backend = trainer.backend_description();
+  return t;
+}
+
+// The products of one minibatch step (policy and the three value nets, forward and backward)
+// with the update's shapes and precision, timed alone: what the update could reach if nothing
+// but the matmuls ran.
+double matmul_peak(int obs_dim, int hidden, int mb, bool bf16, double seconds) {
+  struct Product {
+    nn::GemmDesc d;
+    std::vector<float> a32, b32, c;
+    std::vector<uint16_t> a16, b16;
+    std::vector<float> bias;
+  };
+  std::vector<Product> list;
+  auto add = [&](int m, int k, int n, bool at, bool bt, bool bias, bool tanh) {
+    Product p;
+    p.d = nn::gemm_desc(m, k, n, at ? m : k, at, bt ? k : n, bt, n);
+    p.d.bf16 = bf16;
+    p.d.bias = bias;
+    p.d.tanh = tanh;
+    p.a32.assign(size_t(m) * k, 0.5f);
+    p.b32.assign(size_t(k) * n, 0.01f);
+    p.a16.assign(size_t(m) * k, 0x3f00);
+    p.b16.assign(size_t(k) * n, 0x3c24);
+    p.c.assign(size_t(m) * n, 0.0f);
+    p.bias.assign(n, 0.0f);
+    list.push_back(std::move(p));
+  };
+  // Forward, weight gradient and (but for the first layer) data gradient of each layer.
+  auto net = [&](std::vector<int> sizes) {
+    for (size_t k = 0; k + 1 < sizes.size(); ++k)
+      add(mb, sizes[k], sizes[k + 1], false, false, true, k + 2 < sizes.size());
+    for (size_t k = sizes.size() - 1; k-- > 0;) {
+      add(sizes[k], mb, sizes[k + 1], true, false, false, false);
+      if (k > 0) add(mb, sizes[k + 1], sizes[k], false, true, false, false);
+    }
+  };
+  net({obs_dim, hidden, hidden, 4});
+  for (int s = 0; s < 3; ++s) net({obs_dim, hidden, hidden, 1});
+  auto run = [&] {
+    for (Product& p : list)
+      nn::gemm(p.d, bf16 ? static_cast<const void*>(p.a16.data()) : p.a32.data(),
+               bf16 ? static_cast<const void*>(p.b16.data()) : p.b32.data(), p.c.data(),
+               p.bias.data());
+  };
+  run();
+  const uint64_t f0 = nn::gemm_flops();
+  const auto t0 = Clock::now();
+  while (seconds_since(t0) < seconds) run();
+  return double(nn::gemm_flops() - f0) / seconds_since(t0) / 1e9;
+}
+
+// Microseconds per inference of `agents` observations, Eigen (as the actors run it) and oneDNN.
+std::pair<double, double> inference_us(int obs_dim, int hidden, int agents, nn::Precision p) {
+  nn::Mlp<float> net({obs_dim, hidden, hidden, 4});
+  copo::Rng rng(3);
+  net.init_normc(rng);
+  const Mat<float> x = Mat<float>::Random(obs_dim, agents);
+  nn::Mlp<float>::Workspace ws;
+  net.reserve(ws, agents);
+  nn::DnnlMlp fast(net, p);
+  float sink = 0;
+  auto time = [&](auto&& f) {
+    for (int i = 0; i < 20; ++i) f();
+    const auto t0 = Clock::now();
+    int reps = 0;
+    while (seconds_since(t0) < 0.3) {
+      f();
+      ++reps;
+    }
+    return seconds_since(t0) / reps * 1e6;
+  };
+  const double eigen = time([&] { sink += net.infer(x, ws)(0, 0); });
+  const double onednn = time([&] { sink += fast.forward(x.data(), agents)[0]; });
+  if (sink == 12345.0f) std::printf(" ");
+  return {eigen, onednn};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Learner benchmark: one CoPO iteration on a synthetic batch (prints JSON)"};
-  int env_steps = 1024, agents = 40, obs_dim = 92, hidden = 256, max_threads = 2;
-  bool json = false;
-  app.add_option("--env-steps", env_steps, "env steps in the batch");
-  app.add_option("--agents", agents, "agents per env step");
-  app.add_option("--obs-dim", obs_dim, "observation size including the LCF feature");
-  app.add_option("--hidden", hidden, "hidden units");
-  app.add_option("--threads", max_threads, "measure 1 .. this many threads")
-      ->check(CLI::Range(1, 64));
-  app.add_flag("--json", json, "print only JSON");
+  CLI::App app{"Learner benchmark: one CoPO update on a synthetic batch (prints JSON)"};
+  int env_steps = 1024, agents = 40, obs_dim = 92, hidden = 256, threads = 1;
+  bool json = false, skip_reference = false;
+  std::string precision = "auto";
+  app.add_option("--env-steps", env_steps, "env steps in the batch")->check(CLI::PositiveNumber);
+  app.add_option("--agents", agents, "agents per env step")->check(CLI::PositiveNumber);
+  app.add_option("--obs-dim", obs_dim, "observation size including the LCF feature")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--hidden", hidden, "hidden units")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "threads of the matrix products")->check(CLI::Range(1, 256));
+  app.add_option("--precision", precision, "the default configuration's precision: auto|fp32|bf16")
+      ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
+  app.add_flag("--skip-reference", skip_reference, "do not time the Eigen reference (slow)");
+  app.add_flag("--json", json, "print only JSON (the default output is JSON too)");
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging("warn");
+    copo::learner::use_gemm_threads(threads);
     copo::Rng rng(1);
     const Batch batch = synthetic_batch(env_steps, agents, obs_dim, rng);
     copo::learner::TrainConfig c;
@@ -90,31 +181,42 @@ int main(int argc, char** argv) {
     c.scene = copo::sim::resolve_scene_config(c.scene);
     c.algorithm = copo::learner::Algorithm::kCopo;
     c.hidden = hidden;
-    const int n = batch.size();
-    const double policy_macs = macs({obs_dim, hidden, hidden, 4}),
-                 value_macs = macs({obs_dim, hidden, hidden, 1});
-    // Forward + 2 backward products per layer = 3 x 2 flops per MAC per pass.
-    const double per_epoch = 6.0 * (policy_macs + 3.0 * value_macs);
-    const double before = 2.0 * (policy_macs + 3.0 * value_macs);  // old outputs and values
-    const double lcf = 2.0 * 6.0 * policy_macs;                    // g1 and g2
-    const double flops = double(n) * (c.sgd_epochs * per_epoch + before + lcf);
-    for (int threads = 1; threads <= max_threads; ++threads) {
-      Eigen::setNbThreads(threads);
-      copo::learner::CopoTrainer trainer(c);
-      if (trainer.collector().obs_dim() != obs_dim) throw std::runtime_error("obs dim mismatch");
-      trainer.update(batch);  // warm-up
-      const auto t0 = Clock::now();
-      trainer.update(batch);
-      const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double peak = gemm_peak(obs_dim, hidden, c.minibatch, 1.0);
-      std::printf(
-          "{\"threads\": %d, \"eigen_threads\": %d, \"samples\": %d, \"iteration_s\": %.3f, "
-          "\"samples_per_s\": %.0f, "
-          "\"env_steps_per_s\": %.1f, \"achieved_gflops\": %.2f, \"gemm_peak_gflops\": %.2f, "
-          "\"fraction_of_peak\": %.3f}\n",
-          threads, Eigen::nbThreads(), n, s, n / s, env_steps / s, flops / s / 1e9, peak,
-          flops / s / 1e9 / peak);
+    c.precision = precision;
+    {
+      copo::learner::CopoTrainer probe(c);
+      if (probe.collector().obs_dim() != obs_dim)
+        throw std::runtime_error("--obs-dim must be the roundabout's " +
+                                 std::to_string(probe.collector().obs_dim()));
     }
+    const nn::Precision p = nn::resolve_precision(precision);
+    const UpdateTiming fast = time_update(c, batch);
+    copo::learner::TrainConfig c32 = c;
+    c32.precision = "fp32";
+    const UpdateTiming fp32 = p == nn::Precision::kFp32 ? fast : time_update(c32, batch);
+    UpdateTiming ref;
+    if (!skip_reference) {
+      copo::learner::TrainConfig ce = c;
+      ce.matmul = "eigen";
+      ce.precision = "fp32";
+      ref = time_update(ce, batch);
+    }
+    const double peak = matmul_peak(obs_dim, hidden, c.minibatch, p == nn::Precision::kBf16, 1.0);
+    const auto [infer_eigen, infer_onednn] = inference_us(obs_dim, hidden, agents, p);
+    const int n = batch.size();
+    const double achieved = fast.gflop / fast.seconds;
+    std::printf(
+        "{\"cpu\": \"%s\", \"isa\": \"%s\", \"backend\": \"%s\", \"precision\": \"%s\", "
+        "\"threads\": %d, \"samples\": %d, \"update_s\": %.4f, \"fp32_update_s\": %.4f, "
+        "\"reference_update_s\": %.4f, \"speedup\": %.2f, \"speedup_over_onednn_fp32\": %.2f, "
+        "\"samples_per_s\": %.0f, \"env_steps_per_s\": %.1f, \"update_gflop\": %.1f, "
+        "\"achieved_gflops\": %.1f, \"peak_gflops\": %.1f, \"fraction_of_peak\": %.3f, "
+        "\"actor_inference_agents\": %d, \"actor_inference_eigen_us\": %.1f, "
+        "\"actor_inference_onednn_us\": %.1f}\n",
+        cpu_model().c_str(), nn::cpu_matmul_support().isa.c_str(), fast.backend.c_str(),
+        nn::precision_name(p), threads, n, fast.seconds, fp32.seconds, ref.seconds,
+        ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0, fp32.seconds / fast.seconds,
+        n / fast.seconds, env_steps / fast.seconds, fast.gflop, achieved, peak, achieved / peak,
+        agents, infer_eigen, infer_onednn);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_learner_bench: error: %s\n", e.what());
     return 2;

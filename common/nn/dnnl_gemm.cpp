@@ -1,0 +1,182 @@
+#include "common/nn/dnnl_gemm.h"
+
+#include <omp.h>
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <oneapi/dnnl/dnnl.hpp>
+#include <stdexcept>
+#include <tuple>
+
+namespace copo::nn {
+namespace {
+
+using dnnl::memory;
+
+struct Runtime {
+  dnnl::engine engine{dnnl::engine::kind::cpu, 0};
+  std::mutex mutex;
+  std::map<GemmDesc, std::shared_ptr<dnnl::matmul::primitive_desc>> descs;
+  std::map<GemmDesc, std::shared_ptr<dnnl::matmul>> prims;
+};
+
+std::atomic<uint64_t> flops{0};
+
+Runtime& runtime() {
+  static Runtime r;
+  return r;
+}
+
+// One stream per thread: a stream is not meant to be shared between threads.
+dnnl::stream& thread_stream() {
+  thread_local dnnl::stream s(runtime().engine);
+  return s;
+}
+
+memory::desc md(const GemmDesc& d, int rows, int cols, const std::array<int64_t, 3>& strides,
+                memory::data_type type) {
+  if (d.batch == 1) return memory::desc({rows, cols}, type, {strides[1], strides[2]});
+  return memory::desc({d.batch, rows, cols}, type, {strides[0], strides[1], strides[2]});
+}
+
+// Shared: a caller keeps its primitive even when the cache is cleared meanwhile.
+std::shared_ptr<dnnl::matmul> primitive(const GemmDesc& d) {
+  Runtime& r = runtime();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  auto it = r.prims.find(d);
+  if (it != r.prims.end()) return it->second;
+  if (d.m <= 0 || d.k <= 0 || d.n <= 0 || d.batch <= 0)
+    throw std::invalid_argument("gemm: empty or negative dimensions");
+  // Batch remainders differ from one iteration to the next: keep the cache bounded.
+  if (r.prims.size() >= 1024) {
+    r.prims.clear();
+    r.descs.clear();
+  }
+  const auto in_type = d.bf16 ? memory::data_type::bf16 : memory::data_type::f32;
+  const memory::desc a = md(d, d.m, d.k, d.a_strides, in_type);
+  const memory::desc b = md(d, d.k, d.n, d.b_strides, in_type);
+  const memory::desc c = md(d, d.m, d.n, d.c_strides, memory::data_type::f32);
+  memory::desc bias;
+  if (d.bias)
+    bias = d.batch == 1 ? memory::desc({1, d.n}, memory::data_type::f32, {d.n, 1})
+                        : memory::desc({d.batch, 1, d.n}, memory::data_type::f32, {d.n, d.n, 1});
+  dnnl::post_ops ops;
+  if (d.accumulate) ops.append_sum(1.0f);
+  if (d.tanh) ops.append_eltwise(1.0f, dnnl::algorithm::eltwise_tanh, 0.0f, 0.0f);
+  dnnl::primitive_attr attr;
+  attr.set_post_ops(ops);
+  auto pd = std::make_shared<dnnl::matmul::primitive_desc>(dnnl::matmul::desc(a, b, bias, c), attr,
+                                                           r.engine);
+  auto prim = std::make_shared<dnnl::matmul>(*pd);
+  r.descs.emplace(d, pd);
+  r.prims.emplace(d, prim);
+  return prim;
+}
+
+}  // namespace
+
+bool GemmDesc::operator<(const GemmDesc& o) const {
+  return std::tie(batch, m, k, n, a_strides, b_strides, c_strides, bf16, bias, tanh, accumulate) <
+         std::tie(o.batch, o.m, o.k, o.n, o.a_strides, o.b_strides, o.c_strides, o.bf16, o.bias,
+                  o.tanh, o.accumulate);
+}
+
+const char* precision_name(Precision p) { return p == Precision::kBf16 ? "bf16" : "fp32"; }
+
+CpuMatmulSupport cpu_matmul_support() {
+  CpuMatmulSupport s;
+  const dnnl::cpu_isa isa = dnnl::get_effective_cpu_isa();
+  switch (isa) {
+    case dnnl::cpu_isa::avx512_core_amx:
+      s.isa = "avx512_core_amx";
+      break;
+    case dnnl::cpu_isa::avx512_core_bf16:
+      s.isa = "avx512_core_bf16";
+      break;
+    case dnnl::cpu_isa::avx512_core_vnni:
+      s.isa = "avx512_core_vnni";
+      break;
+    case dnnl::cpu_isa::avx512_core:
+      s.isa = "avx512_core";
+      break;
+    case dnnl::cpu_isa::avx2_vnni:
+      s.isa = "avx2_vnni";
+      break;
+    case dnnl::cpu_isa::avx2:
+      s.isa = "avx2";
+      break;
+    case dnnl::cpu_isa::avx:
+      s.isa = "avx";
+      break;
+    case dnnl::cpu_isa::sse41:
+      s.isa = "sse41";
+      break;
+    default:
+      s.isa = "other";
+      break;
+  }
+  s.native_bf16 = isa == dnnl::cpu_isa::avx512_core_amx || isa == dnnl::cpu_isa::avx512_core_bf16;
+  return s;
+}
+
+Precision resolve_precision(const std::string& name) {
+  if (name == "fp32") return Precision::kFp32;
+  if (name == "bf16") return Precision::kBf16;
+  if (name == "auto") return cpu_matmul_support().native_bf16 ? Precision::kBf16 : Precision::kFp32;
+  throw std::invalid_argument("precision must be auto, fp32 or bf16, got '" + name + "'");
+}
+
+GemmDesc gemm_desc(int m, int k, int n, int64_t lda, bool a_transposed, int64_t ldb,
+                   bool b_transposed, int64_t ldc) {
+  GemmDesc d;
+  d.m = m;
+  d.k = k;
+  d.n = n;
+  d.a_strides =
+      a_transposed ? std::array<int64_t, 3>{0, 1, lda} : std::array<int64_t, 3>{0, lda, 1};
+  d.b_strides =
+      b_transposed ? std::array<int64_t, 3>{0, 1, ldb} : std::array<int64_t, 3>{0, ldb, 1};
+  d.c_strides = {0, ldc, 1};
+  return d;
+}
+
+void gemm(const GemmDesc& d, const void* a, const void* b, float* c, const float* bias) {
+  const std::shared_ptr<dnnl::matmul> prim = primitive(d);
+  Runtime& r = runtime();
+  const auto in_type = d.bf16 ? memory::data_type::bf16 : memory::data_type::f32;
+  // oneDNN takes non-const handles; it does not write to the inputs.
+  memory ma(md(d, d.m, d.k, d.a_strides, in_type), r.engine, const_cast<void*>(a));
+  memory mb(md(d, d.k, d.n, d.b_strides, in_type), r.engine, const_cast<void*>(b));
+  memory mc(md(d, d.m, d.n, d.c_strides, memory::data_type::f32), r.engine, c);
+  std::unordered_map<int, memory> args{
+      {DNNL_ARG_SRC, ma}, {DNNL_ARG_WEIGHTS, mb}, {DNNL_ARG_DST, mc}};
+  if (d.bias) {
+    if (!bias) throw std::invalid_argument("gemm: the description has a bias but none was given");
+    const memory::desc bmd =
+        d.batch == 1 ? memory::desc({1, d.n}, memory::data_type::f32, {d.n, 1})
+                     : memory::desc({d.batch, 1, d.n}, memory::data_type::f32, {d.n, d.n, 1});
+    args.emplace(DNNL_ARG_BIAS, memory(bmd, r.engine, const_cast<float*>(bias)));
+  }
+  prim->execute(thread_stream(), args);
+  thread_stream().wait();
+  flops.fetch_add(2ull * uint64_t(d.batch) * uint64_t(d.m) * uint64_t(d.k) * uint64_t(d.n),
+                  std::memory_order_relaxed);
+}
+
+std::string gemm_kernel(const GemmDesc& d) {
+  primitive(d);
+  Runtime& r = runtime();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  const auto it = r.descs.find(d);
+  return it == r.descs.end() ? "unknown" : it->second->impl_info_str();
+}
+
+uint64_t gemm_flops() { return flops.load(std::memory_order_relaxed); }
+
+void set_matmul_threads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+}
+
+}  // namespace copo::nn

@@ -1,0 +1,166 @@
+#include "learner/network_backend.h"
+
+#include <algorithm>
+
+#include "common/nn/dnnl_mlp.h"
+
+namespace copo::learner {
+namespace {
+
+// The Eigen reference: whole batches through Mlp, as the learner always ran.
+class EigenBackend : public NetworkBackend {
+ public:
+  EigenBackend(nn::Mlp<float>* policy, nn::Mlp<float>* old_policy,
+               std::vector<nn::Mlp<float>>* values)
+      : policy_(policy), old_(old_policy), values_(values) {}
+  std::string describe() const override { return "eigen fp32"; }
+  void load(PolicyNet) override {}
+  void load_values() override {}
+  Mat<float> forward(PolicyNet net, const Mat<float>& x) override {
+    return pick(net).forward(x, ws_);
+  }
+  void gradient(PolicyNet net, const Mat<float>& x, const OutputGradient& loss) override {
+    nn::Mlp<float>& m = pick(net);
+    m.zero_grad();
+    const Mat<float>& out = m.forward(x, ws_);
+    loss(out, 0, d_out_);
+    m.backward(d_out_, ws_);
+  }
+  void values_forward(const Mat<float>& x, int count, Vec<float>* out) override {
+    for (int s = 0; s < count; ++s) out[s] = (*values_)[s].forward(x, ws_).row(0).transpose();
+  }
+  void values_gradient(const Mat<float>& x, int count, const ValueGradient& loss) override {
+    for (int s = 0; s < count; ++s) {
+      nn::Mlp<float>& v = (*values_)[s];
+      v.zero_grad();
+      const Vec<float> pred = v.forward(x, ws_).row(0).transpose();
+      loss(s, pred, d_v_);
+      v.backward(d_v_.transpose(), ws_);
+    }
+  }
+
+ private:
+  nn::Mlp<float>& pick(PolicyNet net) { return net == PolicyNet::kOld ? *old_ : *policy_; }
+  nn::Mlp<float>*policy_, *old_;
+  std::vector<nn::Mlp<float>>* values_;
+  nn::Mlp<float>::Workspace ws_;
+  Mat<float> d_out_;
+  Vec<float> d_v_;
+};
+
+// oneDNN: batches larger than a chunk run chunk by chunk (the activations of a chunk stay in
+// cache, and the products of every chunk are those of a minibatch, so a sample's outputs do not
+// depend on which pass computes them).
+class DnnlBackend : public NetworkBackend {
+ public:
+  DnnlBackend(const TrainConfig& c, nn::Precision p, nn::Mlp<float>* policy,
+              nn::Mlp<float>* old_policy, std::vector<nn::Mlp<float>>* values)
+      : chunk_(c.minibatch),
+        policy_(policy),
+        old_(old_policy),
+        values_(values),
+        fast_policy_(*policy, p),
+        fast_old_(*old_policy, p),
+        fast_values_(pointers(*values), p) {}
+
+  std::string describe() const override {
+    const nn::CpuMatmulSupport cpu = nn::cpu_matmul_support();
+    nn::GemmDesc d =
+        nn::gemm_desc(chunk_, policy_->sizes()[1], policy_->sizes()[2], policy_->sizes()[1], false,
+                      policy_->sizes()[2], false, policy_->sizes()[2]);
+    d.bf16 = bf16();
+    return std::string("onednn ") + nn::precision_name(fast_policy_.precision()) + " (isa " +
+           cpu.isa + ", kernel " + nn::gemm_kernel(d) + ")";
+  }
+  bool bf16() const override { return fast_policy_.precision() == nn::Precision::kBf16; }
+  void load(PolicyNet net) override {
+    if (net == PolicyNet::kOld)
+      fast_old_.load(*old_);
+    else
+      fast_policy_.load(*policy_);
+  }
+  void load_values() override { fast_values_.load(pointers(*values_)); }
+
+  Mat<float> forward(PolicyNet net, const Mat<float>& x) override {
+    nn::DnnlMlp& m = pick(net);
+    const int n = static_cast<int>(x.cols()), outs = policy_->output_size();
+    Mat<float> out(outs, n);
+    for (int begin = 0; begin < n; begin += chunk_) {
+      const int len = std::min(chunk_, n - begin);
+      const float* y = m.forward(x.data() + size_t(begin) * x.rows(), len);
+      std::copy(y, y + size_t(len) * outs, out.data() + size_t(begin) * outs);
+    }
+    return out;
+  }
+
+  void gradient(PolicyNet net, const Mat<float>& x, const OutputGradient& loss) override {
+    nn::DnnlMlp& m = pick(net);
+    nn::Mlp<float>& target = net == PolicyNet::kOld ? *old_ : *policy_;
+    const int n = static_cast<int>(x.cols()), outs = policy_->output_size();
+    for (int begin = 0; begin < n; begin += chunk_) {
+      const int len = std::min(chunk_, n - begin);
+      const float* y = m.forward(x.data() + size_t(begin) * x.rows(), len);
+      out_ = Eigen::Map<const Mat<float>>(y, outs, len);
+      loss(out_, begin, d_out_);
+      m.backward(d_out_.data(), target.grads(), begin > 0);
+    }
+  }
+
+  void values_forward(const Mat<float>& x, int count, Vec<float>* out) override {
+    const int n = static_cast<int>(x.cols());
+    for (int s = 0; s < count; ++s) out[s].resize(n);
+    for (int begin = 0; begin < n; begin += chunk_) {
+      const int len = std::min(chunk_, n - begin);
+      const float* v = fast_values_.forward(x.data() + size_t(begin) * x.rows(), len, count);
+      for (int s = 0; s < count; ++s)
+        std::copy(v + size_t(s) * len, v + size_t(s + 1) * len, out[s].data() + begin);
+    }
+  }
+
+  void values_gradient(const Mat<float>& x, int count, const ValueGradient& loss) override {
+    const int n = static_cast<int>(x.cols());
+    std::vector<std::span<float>> grads;
+    for (int s = 0; s < count; ++s) grads.push_back((*values_)[s].grads());
+    dv_.resize(size_t(count) * std::min(n, chunk_));
+    for (int begin = 0; begin < n; begin += chunk_) {
+      const int len = std::min(chunk_, n - begin);
+      const float* v = fast_values_.forward(x.data() + size_t(begin) * x.rows(), len, count);
+      for (int s = 0; s < count; ++s) {
+        pred_ = Eigen::Map<const Vec<float>>(v + size_t(s) * len, len);
+        loss(s, pred_, d_v_);
+        std::copy(d_v_.data(), d_v_.data() + len, dv_.data() + size_t(s) * len);
+      }
+      fast_values_.backward(dv_.data(), grads, begin > 0);
+    }
+  }
+
+ private:
+  static std::vector<const nn::Mlp<float>*> pointers(const std::vector<nn::Mlp<float>>& v) {
+    std::vector<const nn::Mlp<float>*> p;
+    for (const auto& m : v) p.push_back(&m);
+    return p;
+  }
+  nn::DnnlMlp& pick(PolicyNet net) { return net == PolicyNet::kOld ? fast_old_ : fast_policy_; }
+
+  int chunk_;
+  nn::Mlp<float>*policy_, *old_;
+  std::vector<nn::Mlp<float>>* values_;
+  nn::DnnlMlp fast_policy_, fast_old_;
+  nn::FusedValueNets fast_values_;
+  Mat<float> out_, d_out_;
+  Vec<float> pred_, d_v_;
+  std::vector<float> dv_;
+};
+
+}  // namespace
+
+std::unique_ptr<NetworkBackend> make_network_backend(const TrainConfig& config,
+                                                     nn::Mlp<float>* policy,
+                                                     nn::Mlp<float>* old_policy,
+                                                     std::vector<nn::Mlp<float>>* values) {
+  if (config.matmul == "eigen") return std::make_unique<EigenBackend>(policy, old_policy, values);
+  return std::make_unique<DnnlBackend>(config, nn::resolve_precision(config.precision), policy,
+                                       old_policy, values);
+}
+
+}  // namespace copo::learner

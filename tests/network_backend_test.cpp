@@ -1,0 +1,124 @@
+// The update on oneDNN against the Eigen reference, the bf16 ratio at the start of an update,
+// and the precision / matmul settings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/config_error.h"
+#include "learner/copo_trainer.h"
+#include "learner/experiment_config.h"
+
+namespace copo::learner {
+namespace {
+
+TrainConfig small_config(const std::string& matmul, const std::string& precision) {
+  TrainConfig c;
+  c.scene.scene = "intersection";
+  c.scene.num_agents = 8;
+  c.scene = sim::resolve_scene_config(c.scene);
+  c.algorithm = Algorithm::kCopo;
+  c.env_steps_per_batch = 200;
+  c.hidden = 64;
+  c.minibatch = 256;
+  c.sgd_epochs = 2;
+  c.matmul = matmul;
+  c.precision = precision;
+  return c;
+}
+
+std::vector<float> params_of(CopoTrainer& t) {
+  std::vector<float> p(t.policy().params().begin(), t.policy().params().end());
+  for (int s = 0; s < 3; ++s)
+    p.insert(p.end(), t.value(s).params().begin(), t.value(s).params().end());
+  return p;
+}
+
+// sum |dA - dB| / sum |dA| for the parameter changes dA, dB of two updates from the same start.
+double relative_change_difference(const std::vector<float>& start, const std::vector<float>& a,
+                                  const std::vector<float>& b) {
+  double diff = 0, norm = 0;
+  for (size_t i = 0; i < start.size(); ++i) {
+    diff += std::abs(double(a[i]) - b[i]);
+    norm += std::abs(double(a[i]) - start[i]);
+  }
+  return diff / norm;
+}
+
+bool avx512() { return nn::cpu_matmul_support().isa.rfind("avx512", 0) == 0; }
+
+TEST(NetworkBackend, OneDnnUpdatesFollowTheEigenReference) {
+  CopoTrainer reference(small_config("eigen", "fp32"));
+  const std::vector<float> start = params_of(reference);
+  Batch batch;
+  reference.collector().collect(reference.policy(), reference.lcf(), batch);
+  ASSERT_GT(batch.size(), 256);
+  const IterationStats r = reference.update(batch);
+  const std::vector<float> after_ref = params_of(reference);
+  EXPECT_EQ(reference.backend_description(), "eigen fp32");
+
+  CopoTrainer fp32(small_config("onednn", "fp32"));
+  EXPECT_EQ(params_of(fp32), start);  // the same initialisation
+  const IterationStats f = fp32.update(batch);
+  // Float summation order only: the updates agree to a small fraction of their size (Adam turns
+  // rounding noise in near-zero gradients into full-size steps, hence not to float precision).
+  EXPECT_LT(relative_change_difference(start, after_ref, params_of(fp32)), 0.02);
+  EXPECT_NEAR(f.policy_loss, r.policy_loss, 1e-3 * std::abs(r.policy_loss) + 1e-5);
+  for (int s = 0; s < 3; ++s) EXPECT_NEAR(f.value_loss[s], r.value_loss[s], 1e-3 * r.value_loss[s]);
+  EXPECT_NEAR(f.lcf_s, r.lcf_s, 1e-2 * std::abs(r.lcf_s) + 1e-6);
+  EXPECT_NEAR(fp32.lcf().p, reference.lcf().p, 1e-4);
+
+  if (!avx512()) GTEST_SKIP() << "bf16 matmuls need AVX-512 here";
+  CopoTrainer bf16(small_config("onednn", "bf16"));
+  const IterationStats b = bf16.update(batch);
+  EXPECT_TRUE(bf16.bf16());
+  // bf16 rounds inputs and weights to 8 bits: the same direction, not the same digits.
+  EXPECT_LT(relative_change_difference(start, after_ref, params_of(bf16)), 0.5);
+  EXPECT_NEAR(b.value_loss[0], r.value_loss[0], 0.05 * r.value_loss[0]);
+}
+
+// The ratio of the first minibatch: 1 in fp32 (the actors' fp32 forward equals the learner's to
+// float rounding), and 1 in bf16 too, where the loss takes the learner's own log-probabilities
+// as the base (against the actors' the bf16 forward would be off by its rounding).
+TEST(NetworkBackend, RatioStartsAtOne) {
+  for (const std::string precision : {"fp32", "bf16"}) {
+    if (precision == "bf16" && !avx512()) continue;
+    CopoTrainer t(small_config("onednn", precision));
+    // A fresh policy's outputs hardly depend on its inputs (output weights of norm 0.01); give
+    // them a trained policy's spread, where bf16 rounding shows (measured in a 200 k run: the
+    // behaviour ratio's p99 grew from 1e-4 to 3e-2 over the first 70 k env steps).
+    t.policy().weight(2) *= 100.0f;
+    const IterationStats s = t.train_iteration();
+    EXPECT_LT(s.ratio_dev_p99, 1e-3) << precision;
+    EXPECT_LE(s.ratio_dev_p50, s.ratio_dev_p99) << precision;
+    if (precision == "fp32") {
+      EXPECT_LT(s.behaviour_ratio_dev_p99, 1e-3);
+    } else {
+      // What the proximal base removes: the bf16 forward against the actors' fp32 one.
+      EXPECT_GT(s.behaviour_ratio_dev_p99, 1e-3);
+      EXPECT_LT(s.behaviour_ratio_dev_p99, 0.2);
+    }
+  }
+}
+
+TEST(NetworkBackend, SettingsAreCheckedByName) {
+  const std::string base = "scene { name: \"roundabout\" }\nalgorithm: \"copo\"\n";
+  EXPECT_EQ(parse_experiment_text(base, "x").precision, "auto");
+  EXPECT_EQ(parse_experiment_text(base, "x").matmul, "onednn");
+  EXPECT_EQ(parse_experiment_text(base + "precision: \"bf16\"\n", "x").precision, "bf16");
+  try {
+    parse_experiment_text(base + "precision: \"fp16\"\n", "cfg.pbtxt");
+    FAIL() << "fp16 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("precision"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fp16"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_experiment_text(base + "matmul: \"blas\"\n", "x"), ConfigError);
+  EXPECT_THROW(parse_experiment_text(base + "matmul: \"eigen\"\nprecision: \"bf16\"\n", "x"),
+               ConfigError);
+  // The settings travel with the config: a checkpoint's config keeps them.
+  TrainConfig c = parse_experiment_text(base + "precision: \"fp32\"\n", "x");
+  EXPECT_EQ(from_proto(to_proto(c)).precision, "fp32");
+}
+
+}  // namespace
+}  // namespace copo::learner
