@@ -185,6 +185,7 @@ int main(int argc, char** argv) {
       std::vector<long> batch_actors;
       long part_steps = 0;
       double lag_sum = 0, idle_s = 0;
+      const auto iteration_from = std::chrono::steady_clock::now();
       while (part_steps < c.env_steps_per_batch && !copo::stop_requested()) {
         for (const std::string& line : peers.changes(actor_timeout)) spdlog::info("{}", line);
         const auto wait_from = std::chrono::steady_clock::now();
@@ -249,6 +250,9 @@ int main(int argc, char** argv) {
       x.actors_alive = peers.alive(copo::wire::ACTOR, actor_timeout);
       x.policy_lag = parts.empty() ? 0.0 : lag_sum / parts.size();
       x.idle_s = idle_s;
+      x.busy_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - iteration_from).count() -
+          idle_s;
       x.actor_busy_fraction = peers.actor_busy_fraction(actor_timeout);
       progress.row(s, x);
       std::printf("%s\n", copo::learner::progress_line(s, x, true).c_str());

@@ -4,21 +4,53 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace copo::learner {
 
+namespace {
+
+const char* kHeader =
+    "iteration,env_steps,agent_steps,agents_ended,success_rate,crash_rate,out_of_road_rate,"
+    "max_step_rate,episode_reward_mean,lcf_mean_deg,lcf_std_deg,kl,kl_coef,policy_loss,"
+    "value_loss_individual,value_loss_neighbourhood,value_loss_global,lcf_s,samples_per_s,"
+    "env_steps_per_s,sample_s,update_s,elapsed_s,num_agents,fragments,rejected,"
+    "actors_alive,policy_lag,ratio_dev_p50,ratio_dev_p99,behaviour_ratio_dev_p99,"
+    "learner_idle_s,learner_busy_s,actor_busy_fraction";
+
+// A progress.csv written before columns were added (they are only ever appended): rewritten
+// with today's header, its rows padded with 0 for the new columns, atomically.
+void upgrade_columns(const std::string& path) {
+  std::ifstream in(path);
+  std::string header;
+  if (!std::getline(in, header) || header == kHeader) return;
+  const std::string now = kHeader;
+  if (now.compare(0, header.size(), header) != 0 || now[header.size()] != ',')
+    throw std::runtime_error(path + ": its columns are not a leading part of today's (" + header +
+                             ")");
+  const long added = std::count(now.begin() + header.size(), now.end(), ',');
+  std::string pad;
+  for (long k = 0; k < added; ++k) pad += ",0";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << now << '\n';
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) out << line << pad << '\n';
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
 ProgressLog::ProgressLog(const std::string& path, bool append) : path_(path) {
   const bool resume = append && std::filesystem::exists(path);
+  if (resume) upgrade_columns(path);
   out_.open(path, resume ? std::ios::app : std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + path);
-  if (!resume)
-    out_ << "iteration,env_steps,agent_steps,agents_ended,success_rate,crash_rate,out_of_road_rate,"
-            "max_step_rate,episode_reward_mean,lcf_mean_deg,lcf_std_deg,kl,kl_coef,policy_loss,"
-            "value_loss_individual,value_loss_neighbourhood,value_loss_global,lcf_s,samples_per_s,"
-            "env_steps_per_s,sample_s,update_s,elapsed_s,num_agents,fragments,rejected,"
-            "actors_alive,policy_lag,ratio_dev_p50,ratio_dev_p99,behaviour_ratio_dev_p99,"
-            "learner_idle_s,actor_busy_fraction\n";
+  if (!resume) out_ << kHeader << '\n';
 }
 
 void ProgressLog::row(const IterationStats& s, const ProgressExtras& x) {
@@ -35,8 +67,9 @@ void ProgressLog::row(const IterationStats& s, const ProgressExtras& x) {
        << x.env_steps_per_s << ',' << s.sample_seconds << ',' << s.update_seconds << ','
        << x.elapsed_s << ',' << x.num_agents << ',' << x.fragments << ',' << x.rejected << ','
        << x.actors_alive << ',' << x.policy_lag << ',' << s.ratio_dev_p50 << ',' << s.ratio_dev_p99
-       << ',' << s.behaviour_ratio_dev_p99 << ',' << x.idle_s << ',' << x.actor_busy_fraction
-       << '\n';
+       << ',' << s.behaviour_ratio_dev_p99 << ',' << x.idle_s << ','
+       << (x.busy_s >= 0 ? x.busy_s : s.sample_seconds + s.update_seconds) << ','
+       << x.actor_busy_fraction << '\n';
   out_.flush();
   if (!out_) throw std::runtime_error("cannot write " + path_);
 }

@@ -21,6 +21,8 @@ struct ProgressExtras {
   // Seconds of this iteration the learner waited for fragments (the rest it was busy: the
   // update, assembling the batch, publishing, checkpoints). copo_train: 0, it samples itself.
   double idle_s = 0;
+  // The rest of the iteration's wall-clock (-1: sampling plus update, copo_train's case).
+  double busy_s = -1;
   double actor_busy_fraction = 0;  // mean over the alive actors, from their heartbeats
 };
 

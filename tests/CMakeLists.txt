@@ -20,6 +20,7 @@ add_executable(copo_learner_tests
   nn_inference_test.cpp
   dnnl_mlp_test.cpp
   network_backend_test.cpp
+  progress_log_test.cpp
   ppo_losses_test.cpp
   gae_test.cpp
   copo_trainer_test.cpp
