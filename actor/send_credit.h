@@ -3,9 +3,11 @@
 // Each version means the learner consumed a batch, so it grants this actor its share of one
 // batch, by the actors alive now (recomputed at every check: when an actor dies mid-version the
 // others take over its share); unused credit carries over up to `run_ahead` shares; no grant
-// while the learner reports a backlog of `run_ahead` batches or more. Production follows
-// consumption: the policy lag stays bounded, fast actors idle and leave the CPU to the learner,
-// slow ones keep sampling. Synchronous runs: exactly one fragment per version.
+// while the learner reports a backlog of `run_ahead` batches or more. The first version (and a
+// restarted learner's) grants the whole `run_ahead`: actors stay run_ahead - 1 batches ahead, so
+// the next batch is sampled while the learner trains on this one instead of after it. Production
+// follows consumption: the policy lag stays bounded, fast actors idle and leave the CPU to the
+// learner, slow ones keep sampling. Synchronous runs: exactly one fragment per version.
 #include <algorithm>
 #include <cstdint>
 
@@ -23,7 +25,7 @@ class SendCredit {
     synchronous_ = synchronous;
     sent_ = 0;
     if (!seen_ || version < version_) {  // the first version, or a learner resumed from earlier
-      carry_ = 0;
+      carry_ = run_ahead_ > 0 ? std::max(0.0, run_ahead_ - 1.0) * share(actors_alive) : 0.0;
       grant_ = true;
     } else {
       grant_ = learner_backlog < run_ahead_ * batch_fragments_;

@@ -16,11 +16,13 @@ int send_all(SendCredit& c, int actors) {
   return n;
 }
 
-TEST(SendCredit, EachActorSendsItsShareOfOneBatchPerVersion) {
+// The first version grants run_ahead shares (the batch to train on and the next one), then each
+// version one share: the learner never waits for the sampling of the batch it trains on next.
+TEST(SendCredit, ActorsRunOneBatchAheadThenSendTheirShareOfOneBatchPerVersion) {
   SendCredit c(4.0, 2.0);       // batch = 4 fragments
   EXPECT_FALSE(c.may_send(2));  // nothing before the first policy
   c.on_version(0, false, 0, 2);
-  EXPECT_EQ(send_all(c, 2), 2);
+  EXPECT_EQ(send_all(c, 2), 4);
   for (uint64_t v = 1; v < 5; ++v) {
     c.on_version(v, false, 0, 2);
     EXPECT_EQ(send_all(c, 2), 2) << "version " << v;
@@ -30,6 +32,8 @@ TEST(SendCredit, EachActorSendsItsShareOfOneBatchPerVersion) {
 TEST(SendCredit, SurvivorsTakeOverTheShareOfADeadActor) {
   SendCredit c(4.0, 2.0);
   c.on_version(0, false, 0, 2);
+  EXPECT_EQ(send_all(c, 2), 4);
+  c.on_version(1, false, 0, 2);
   EXPECT_EQ(send_all(c, 2), 2);
   // The other actor dies before sending: the learner still needs 2 fragments.
   EXPECT_EQ(send_all(c, 1), 2);
@@ -46,7 +50,7 @@ TEST(SendCredit, UnusedCreditCarriesOverUpToRunAhead) {
 TEST(SendCredit, NoGrantWhileTheLearnerReportsABacklog) {
   SendCredit c(4.0, 2.0);
   c.on_version(0, false, 0, 1);
-  EXPECT_EQ(send_all(c, 1), 4);
+  EXPECT_EQ(send_all(c, 1), 8);
   c.on_version(1, false, 8, 1);  // 8 fragments queued = 2 batches
   EXPECT_EQ(send_all(c, 1), 0);
   c.on_version(2, false, 2, 1);
@@ -64,11 +68,11 @@ TEST(SendCredit, SynchronousIsOneFragmentPerVersion) {
 TEST(SendCredit, StallAddsOneAndAnEarlierVersionRestarts) {
   SendCredit c(4.0, 2.0);
   c.on_version(5, false, 0, 2);
-  EXPECT_EQ(send_all(c, 2), 2);
+  EXPECT_EQ(send_all(c, 2), 4);
   c.on_stall();
   EXPECT_EQ(send_all(c, 2), 1);
-  c.on_version(3, false, 0, 2);  // a learner resumed from an older checkpoint
-  EXPECT_EQ(send_all(c, 2), 2);
+  c.on_version(3, false, 0, 2);  // a learner resumed from an older checkpoint: run ahead again
+  EXPECT_EQ(send_all(c, 2), 4);
   SendCredit unbounded(4.0, 0.0);
   unbounded.on_version(0, false, 100, 1);
   EXPECT_EQ(send_all(unbounded, 1), 1000);

@@ -15,11 +15,17 @@ namespace {
 
 using dnnl::memory;
 
+// The memory descriptions of one product, and its primitive.
+struct Entry {
+  memory::desc a, b, c, bias;
+  std::shared_ptr<dnnl::matmul::primitive_desc> pd;
+  std::shared_ptr<dnnl::matmul> prim;
+};
+
 struct Runtime {
   dnnl::engine engine{dnnl::engine::kind::cpu, 0};
   std::mutex mutex;
-  std::map<GemmDesc, std::shared_ptr<dnnl::matmul::primitive_desc>> descs;
-  std::map<GemmDesc, std::shared_ptr<dnnl::matmul>> prims;
+  std::map<GemmDesc, std::shared_ptr<const Entry>> entries;
 };
 
 std::atomic<uint64_t> flops{0};
@@ -41,38 +47,34 @@ memory::desc md(const GemmDesc& d, int rows, int cols, const std::array<int64_t,
   return memory::desc({d.batch, rows, cols}, type, {strides[0], strides[1], strides[2]});
 }
 
-// Shared: a caller keeps its primitive even when the cache is cleared meanwhile.
-std::shared_ptr<dnnl::matmul> primitive(const GemmDesc& d) {
+// Shared: a caller keeps its entry even when the cache is cleared meanwhile.
+std::shared_ptr<const Entry> entry(const GemmDesc& d) {
   Runtime& r = runtime();
   std::lock_guard<std::mutex> lock(r.mutex);
-  auto it = r.prims.find(d);
-  if (it != r.prims.end()) return it->second;
+  auto it = r.entries.find(d);
+  if (it != r.entries.end()) return it->second;
   if (d.m <= 0 || d.k <= 0 || d.n <= 0 || d.batch <= 0)
     throw std::invalid_argument("gemm: empty or negative dimensions");
   // Batch remainders differ from one iteration to the next: keep the cache bounded.
-  if (r.prims.size() >= 1024) {
-    r.prims.clear();
-    r.descs.clear();
-  }
+  if (r.entries.size() >= 1024) r.entries.clear();
+  auto e = std::make_shared<Entry>();
   const auto in_type = d.bf16 ? memory::data_type::bf16 : memory::data_type::f32;
-  const memory::desc a = md(d, d.m, d.k, d.a_strides, in_type);
-  const memory::desc b = md(d, d.k, d.n, d.b_strides, in_type);
-  const memory::desc c = md(d, d.m, d.n, d.c_strides, memory::data_type::f32);
-  memory::desc bias;
+  e->a = md(d, d.m, d.k, d.a_strides, in_type);
+  e->b = md(d, d.k, d.n, d.b_strides, in_type);
+  e->c = md(d, d.m, d.n, d.c_strides, memory::data_type::f32);
   if (d.bias)
-    bias = d.batch == 1 ? memory::desc({1, d.n}, memory::data_type::f32, {d.n, 1})
-                        : memory::desc({d.batch, 1, d.n}, memory::data_type::f32, {d.n, d.n, 1});
+    e->bias = d.batch == 1 ? memory::desc({1, d.n}, memory::data_type::f32, {d.n, 1})
+                           : memory::desc({d.batch, 1, d.n}, memory::data_type::f32, {d.n, d.n, 1});
   dnnl::post_ops ops;
   if (d.accumulate) ops.append_sum(1.0f);
   if (d.tanh) ops.append_eltwise(1.0f, dnnl::algorithm::eltwise_tanh, 0.0f, 0.0f);
   dnnl::primitive_attr attr;
   attr.set_post_ops(ops);
-  auto pd = std::make_shared<dnnl::matmul::primitive_desc>(dnnl::matmul::desc(a, b, bias, c), attr,
-                                                           r.engine);
-  auto prim = std::make_shared<dnnl::matmul>(*pd);
-  r.descs.emplace(d, pd);
-  r.prims.emplace(d, prim);
-  return prim;
+  e->pd = std::make_shared<dnnl::matmul::primitive_desc>(
+      dnnl::matmul::desc(e->a, e->b, e->bias, e->c), attr, r.engine);
+  e->prim = std::make_shared<dnnl::matmul>(*e->pd);
+  r.entries.emplace(d, e);
+  return e;
 }
 
 }  // namespace
@@ -123,7 +125,15 @@ CpuMatmulSupport cpu_matmul_support() {
 
 Precision resolve_precision(const std::string& name) {
   if (name == "fp32") return Precision::kFp32;
-  if (name == "bf16") return Precision::kBf16;
+  if (name == "bf16") {
+    // oneDNN runs bf16 natively on AMX / AVX512-BF16 and emulates it on other AVX-512 CPUs;
+    // below AVX-512 it has no bf16 matmul.
+    const CpuMatmulSupport cpu = cpu_matmul_support();
+    if (cpu.isa.rfind("avx512", 0) != 0)
+      throw std::invalid_argument("precision bf16 needs AVX-512 (oneDNN sees " + cpu.isa +
+                                  "); use auto or fp32");
+    return Precision::kBf16;
+  }
   if (name == "auto") return cpu_matmul_support().native_bf16 ? Precision::kBf16 : Precision::kFp32;
   throw std::invalid_argument("precision must be auto, fp32 or bf16, got '" + name + "'");
 }
@@ -143,35 +153,23 @@ GemmDesc gemm_desc(int m, int k, int n, int64_t lda, bool a_transposed, int64_t 
 }
 
 void gemm(const GemmDesc& d, const void* a, const void* b, float* c, const float* bias) {
-  const std::shared_ptr<dnnl::matmul> prim = primitive(d);
-  Runtime& r = runtime();
-  const auto in_type = d.bf16 ? memory::data_type::bf16 : memory::data_type::f32;
+  const std::shared_ptr<const Entry> e = entry(d);
+  const dnnl::engine& engine = runtime().engine;
+  if (d.bias && !bias)
+    throw std::invalid_argument("gemm: the description has a bias but none was given");
   // oneDNN takes non-const handles; it does not write to the inputs.
-  memory ma(md(d, d.m, d.k, d.a_strides, in_type), r.engine, const_cast<void*>(a));
-  memory mb(md(d, d.k, d.n, d.b_strides, in_type), r.engine, const_cast<void*>(b));
-  memory mc(md(d, d.m, d.n, d.c_strides, memory::data_type::f32), r.engine, c);
   std::unordered_map<int, memory> args{
-      {DNNL_ARG_SRC, ma}, {DNNL_ARG_WEIGHTS, mb}, {DNNL_ARG_DST, mc}};
-  if (d.bias) {
-    if (!bias) throw std::invalid_argument("gemm: the description has a bias but none was given");
-    const memory::desc bmd =
-        d.batch == 1 ? memory::desc({1, d.n}, memory::data_type::f32, {d.n, 1})
-                     : memory::desc({d.batch, 1, d.n}, memory::data_type::f32, {d.n, d.n, 1});
-    args.emplace(DNNL_ARG_BIAS, memory(bmd, r.engine, const_cast<float*>(bias)));
-  }
-  prim->execute(thread_stream(), args);
+      {DNNL_ARG_SRC, memory(e->a, engine, const_cast<void*>(a))},
+      {DNNL_ARG_WEIGHTS, memory(e->b, engine, const_cast<void*>(b))},
+      {DNNL_ARG_DST, memory(e->c, engine, c)}};
+  if (d.bias) args.emplace(DNNL_ARG_BIAS, memory(e->bias, engine, const_cast<float*>(bias)));
+  e->prim->execute(thread_stream(), args);
   thread_stream().wait();
   flops.fetch_add(2ull * uint64_t(d.batch) * uint64_t(d.m) * uint64_t(d.k) * uint64_t(d.n),
                   std::memory_order_relaxed);
 }
 
-std::string gemm_kernel(const GemmDesc& d) {
-  primitive(d);
-  Runtime& r = runtime();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  const auto it = r.descs.find(d);
-  return it == r.descs.end() ? "unknown" : it->second->impl_info_str();
-}
+std::string gemm_kernel(const GemmDesc& d) { return entry(d)->pd->impl_info_str(); }
 
 uint64_t gemm_flops() { return flops.load(std::memory_order_relaxed); }
 
