@@ -381,9 +381,16 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
   if (config_.per_sample_lcf_gradient())
     return update_lcf_per_sample(b, logp_base, weights, adv_i, adv_n, adv_g_std, s_d);
   const int n = b.size();
-  // s = g1 . g2 (learner/lcf_update.h).
-  const double s = dot(surrogate_gradient(b.obs, b.actions, logp_base, weights, adv_g_std),
+  // product_of_means: s = g1 . g2 over the whole batch (learner/lcf_update.h), once.
+  // per_minibatch (the authors' code): g1, g2 and s from each LCF minibatch, the same samples as
+  // its d mean(A_hat) / d(p, q); logged: the mean of the minibatches' s.
+  const bool per_minibatch = config_.lcf_gradient == "per_minibatch";
+  double s = per_minibatch
+                 ? 0.0
+                 : dot(surrogate_gradient(b.obs, b.actions, logp_base, weights, adv_g_std),
                        old_log_prob_gradient(b.obs, b.actions, nullptr));
+  double s_sum = 0.0;
+  int minibatches = 0;
   // Ascend s * d mean(A_hat) / d(p, q) with Adam: minimise -s * mean(A_hat).
   std::vector<int> idx(n);
   std::iota(idx.begin(), idx.end(), 0);
@@ -394,6 +401,16 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
     for (size_t begin = 0; begin < idx.size(); begin += config_.minibatch) {
       const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
       mb.assign(idx.begin() + begin, idx.begin() + end);
+      if (per_minibatch) {
+        const Mat<float> obs = gather_cols(b.obs, idx, begin, end);
+        const Mat<float> act = gather_cols(b.actions, idx, begin, end);
+        const Vec<float> w = weights ? gather(*weights, idx, begin, end) : Vec<float>();
+        s = dot(surrogate_gradient(obs, act, gather(logp_base, idx, begin, end),
+                                   weights ? &w : nullptr, gather(adv_g_std, idx, begin, end)),
+                old_log_prob_gradient(obs, act, nullptr));
+        s_sum += s;
+        ++minibatches;
+      }
       eps.resize(mb.size());
       for (double& e : eps) e = rng_.normal();
       double d_p, d_q;
@@ -404,7 +421,7 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
       lcf_.q = params[1];
     }
   }
-  return s;
+  return per_minibatch ? s_sum / std::max(1, minibatches) : s;
 }
 
 double CopoTrainer::update_lcf_per_sample(const Batch& b, const Vec<float>& logp_base,

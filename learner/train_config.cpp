@@ -67,8 +67,10 @@ void validate(const TrainConfig& c) {
   require(std::isfinite(c.lcf_init_degrees) && std::abs(c.lcf_init_degrees) < 90,
           "lcf_init_degrees", "must be in (-90, 90)");
   require(std::isfinite(c.lcf_init_std) && c.lcf_init_std > 0, "lcf_init_std", "must be positive");
-  require(c.lcf_gradient == "product_of_means" || c.lcf_gradient == "per_sample", "lcf_gradient",
-          "must be product_of_means or per_sample, got '" + c.lcf_gradient + "'");
+  require(c.lcf_gradient == "product_of_means" || c.lcf_gradient == "per_sample" ||
+              c.lcf_gradient == "per_minibatch",
+          "lcf_gradient",
+          "must be product_of_means, per_minibatch or per_sample, got '" + c.lcf_gradient + "'");
   require(c.matmul == "onednn" || c.matmul == "eigen", "matmul",
           "must be onednn or eigen, got '" + c.matmul + "'");
   require(c.precision == "auto" || c.precision == "fp32" || c.precision == "bf16", "precision",

@@ -38,8 +38,9 @@ struct TrainConfig {
   int lcf_epochs = 5;
   double lcf_init_degrees = 0.0;  // initial mean angle (and the fixed one for kCopoFixedLcf)
   double lcf_init_std = 0.1;
-  // The LCF meta-gradient: "product_of_means" (copo.md, Eq. 11 as the authors' code computes it)
-  // or "per_sample" (learner/lcf_update.h says how they differ).
+  // The LCF meta-gradient: "product_of_means" (s = g1 . g2 once over the batch), "per_minibatch"
+  // (s from each LCF minibatch, as the authors' code computes it; copo.md) or "per_sample"
+  // (learner/lcf_update.h says how they differ).
   std::string lcf_gradient = "product_of_means";
   bool per_sample_lcf_gradient() const { return lcf_gradient == "per_sample"; }
   // The learner's matrix products: "onednn" or "eigen" (the fp32 reference); oneDNN's precision

@@ -160,6 +160,71 @@ TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
   EXPECT_EQ(trainer.env_steps(), 360);
 }
 
+// A batch of `n` transitions of one agent, all alike when `identical` (then every minibatch's
+// g1 . g2 is the whole batch's), random otherwise.
+Batch lcf_test_batch(int obs_dim, int n, bool identical) {
+  Rng rng(11);
+  Batch b;
+  b.obs_dim = obs_dim;
+  b.obs.resize(obs_dim, n);
+  b.actions.resize(2, n);
+  b.logp.resize(n);
+  for (int s = 0; s < 3; ++s) b.rewards[s].resize(n);
+  b.lcf.resize(n);
+  for (int j = 0; j < n; ++j) {
+    Rng fresh(5);  // the same draws for every sample
+    Rng& r = identical ? fresh : rng;
+    for (int i = 0; i < obs_dim; ++i) b.obs(i, j) = static_cast<float>(0.5 + 0.3 * r.normal());
+    b.actions(0, j) = static_cast<float>(r.normal());
+    b.actions(1, j) = static_cast<float>(r.normal());
+    b.logp(j) = static_cast<float>(-2.0 + 0.1 * r.normal());
+    for (int s = 0; s < 3; ++s) b.rewards[s](j) = static_cast<float>(r.normal());
+    b.lcf(j) = static_cast<float>(0.1 * r.normal());
+  }
+  // One segment per sample: alike samples get alike advantages.
+  for (int j = 0; j < n; ++j) b.segments.push_back({j, 1, true, -1});
+  b.env_steps = n;
+  return b;
+}
+
+// per_minibatch computes g1, g2 and s on each LCF minibatch. With one minibatch holding the
+// whole batch it is product_of_means (to float rounding); on a batch of alike samples every
+// minibatch's s is the batch's, so both steps agree to float rounding; on a batch whose samples
+// differ they part.
+TEST(LcfMetaGradient, PerMinibatchScaleIsTheMinibatchesOwn) {
+  auto lcf_after = [](const std::string& rule, int minibatch, const Batch& b, double* s) {
+    TrainConfig c = small_copo_config();
+    c.matmul = "eigen";
+    c.lcf_gradient = rule;
+    c.minibatch = minibatch;
+    c.lcf_epochs = 2;
+    c.lcf_lr = 1e-2;
+    CopoTrainer t(c);
+    *s = t.update(b).lcf_s;
+    return std::pair{t.lcf().p, t.lcf().q};
+  };
+  TrainConfig probe = small_copo_config();
+  const int obs_dim = CopoTrainer(probe).collector().obs_dim();
+  double s1, s2;
+  const Batch random = lcf_test_batch(obs_dim, 96, false);
+  // (The minibatch holds the batch in shuffled order: the same sums, in another order.)
+  const auto whole = lcf_after("per_minibatch", 96, random, &s1),
+             once = lcf_after("product_of_means", 96, random, &s2);
+  EXPECT_NEAR(s1, s2, 1e-5 * std::abs(s2));
+  EXPECT_NEAR(whole.first, once.first, 1e-7);
+  EXPECT_NEAR(whole.second, once.second, 1e-7);
+  const Batch alike = lcf_test_batch(obs_dim, 96, true);
+  const auto a = lcf_after("per_minibatch", 32, alike, &s1),
+             b = lcf_after("product_of_means", 32, alike, &s2);
+  EXPECT_NEAR(s1, s2, 1e-5 * std::abs(s2) + 1e-9);
+  EXPECT_NEAR(a.first, b.first, 1e-6);
+  EXPECT_NEAR(a.second, b.second, 1e-6);
+  const auto c = lcf_after("per_minibatch", 32, random, &s1),
+             d = lcf_after("product_of_means", 32, random, &s2);
+  EXPECT_GT(std::abs(s1 - s2), 1e-3 * std::abs(s2));
+  EXPECT_GT(std::abs(c.first - d.first), 1e-6);
+}
+
 }  // namespace
 }  // namespace copo::learner
 
@@ -345,6 +410,5 @@ TEST(CopoTrainer, SameSeedAndThreadCountGiveBitIdenticalPolicies) {
   EXPECT_EQ(digest_after_two_iterations(2), two);
   use_gemm_threads(threads);
 }
-
 }  // namespace
 }  // namespace copo::learner

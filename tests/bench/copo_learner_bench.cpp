@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Learner benchmark: one CoPO update on a synthetic batch (prints JSON)"};
   int env_steps = 1024, agents = 40, obs_dim = 92, hidden = 256, threads = 1;
   bool json = false, skip_reference = false;
-  std::string precision = "auto";
+  std::string precision = "auto", lcf_gradient = "product_of_means";
   app.add_option("--env-steps", env_steps, "env steps in the batch")->check(CLI::PositiveNumber);
   app.add_option("--agents", agents, "agents per env step")->check(CLI::PositiveNumber);
   app.add_option("--obs-dim", obs_dim, "observation size including the LCF feature")
@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads of the matrix products")->check(CLI::Range(1, 256));
   app.add_option("--precision", precision, "the default configuration's precision: auto|fp32|bf16")
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
+  app.add_option("--lcf-gradient", lcf_gradient, "the LCF step")
+      ->check(CLI::IsMember({"product_of_means", "per_minibatch", "per_sample"}));
   app.add_flag("--skip-reference", skip_reference, "do not time the Eigen reference (slow)");
   app.add_flag("--json", json, "print only JSON (the default output is JSON too)");
   CLI11_PARSE(app, argc, argv);
@@ -182,6 +184,7 @@ int main(int argc, char** argv) {
     c.algorithm = copo::learner::Algorithm::kCopo;
     c.hidden = hidden;
     c.precision = precision;
+    c.lcf_gradient = lcf_gradient;
     {
       copo::learner::CopoTrainer probe(c);
       if (probe.collector().obs_dim() != obs_dim)
@@ -206,6 +209,7 @@ int main(int argc, char** argv) {
     const double achieved = fast.gflop / fast.seconds;
     std::printf(
         "{\"cpu\": \"%s\", \"isa\": \"%s\", \"backend\": \"%s\", \"precision\": \"%s\", "
+        "\"lcf_gradient\": \"%s\", "
         "\"threads\": %d, \"samples\": %d, \"update_s\": %.4f, \"fp32_update_s\": %.4f, "
         "\"reference_update_s\": %.4f, \"speedup\": %.2f, \"speedup_over_onednn_fp32\": %.2f, "
         "\"samples_per_s\": %.0f, \"env_steps_per_s\": %.1f, \"update_gflop\": %.1f, "
@@ -213,7 +217,7 @@ int main(int argc, char** argv) {
         "\"actor_inference_agents\": %d, \"actor_inference_eigen_us\": %.1f, "
         "\"actor_inference_onednn_us\": %.1f}\n",
         cpu_model().c_str(), nn::cpu_matmul_support().isa.c_str(), fast.backend.c_str(),
-        nn::precision_name(p), threads, n, fast.seconds, fp32.seconds, ref.seconds,
+        nn::precision_name(p), lcf_gradient.c_str(), threads, n, fast.seconds, fp32.seconds, ref.seconds,
         ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0, fp32.seconds / fast.seconds,
         n / fast.seconds, env_steps / fast.seconds, fast.gflop, achieved, peak, achieved / peak,
         agents, infer_eigen, infer_onednn);
