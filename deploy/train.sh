@@ -42,7 +42,7 @@ while [ $# -gt 0 ]; do
     --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
     --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
     --secure) need "$@"; SECURE=(--secure "$2"); shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
