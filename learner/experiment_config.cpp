@@ -33,7 +33,8 @@
   X(lcf_init_std) \
   X(lcf_gradient) \
   X(matmul) \
-  X(precision)
+  X(precision) \
+  X(neighbourhood)
 // clang-format on
 
 namespace copo::learner {

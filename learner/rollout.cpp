@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "learner/neighbourhood_reward.h"
+
 namespace copo::learner {
 
 RolloutCollector::RolloutCollector(const TrainConfig& config)
-    : config_(config), rng_(config.seed ^ 0xC0C0ULL), episode_seed_(config.seed * 1000003ULL) {
+    : config_(config),
+      neighbourhood_rule_(parse_neighbourhood_rule(config.neighbourhood)),
+      rng_(config.seed ^ 0xC0C0ULL),
+      episode_seed_(config.seed * 1000003ULL) {
   scene_ = std::make_unique<sim::Scene>(config_.scene);
   obs_dim_ = scene_->obs_dim() + (config_.uses_lcf() ? 1 : 0);
   switch (config_.critic_input()) {
@@ -209,18 +214,10 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
     double global = 0.0;
     for (const auto* a : acted) global += a->reward;
     if (!acted.empty()) global /= static_cast<double>(acted.size());
-    const double r2 = config_.neighbourhood_radius * config_.neighbourhood_radius;
-    for (const auto* a : acted) {
-      double sum = 0.0;
-      int count = 0;
-      for (const auto* b : acted) {
-        if (b == a) continue;
-        const double dx = b->info.x - a->info.x, dy = b->info.y - a->info.y;
-        if (dx * dx + dy * dy <= r2) {
-          sum += b->reward;
-          ++count;
-        }
-      }
+    const std::vector<float> r_n =
+        neighbourhood_rewards(r, config_.neighbourhood_radius, neighbourhood_rule_);
+    for (size_t k = 0; k < acted.size(); ++k) {
+      const sim::AgentStep* a = acted[k];
       Pending& p = pending_.at(a->id);
       const int col = column_of_id.at(a->id);
       p.obs.insert(p.obs.end(), x.col(col).data(), x.col(col).data() + obs_dim_);
@@ -235,7 +232,7 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
       p.actions.push_back(sampled[2 * col + 1]);
       p.logp.push_back(logps[col]);
       p.rewards[kIndividual].push_back(a->reward);
-      p.rewards[kNeighbourhood].push_back(count > 0 ? static_cast<float>(sum / count) : 0.0f);
+      p.rewards[kNeighbourhood].push_back(r_n[k]);
       p.rewards[kGlobal].push_back(static_cast<float>(global));
       ++p.count;
       p.reward_sum += a->reward;

@@ -13,6 +13,7 @@
 #include "common/random.h"
 #include "learner/gaussian_policy.h"
 #include "learner/lcf.h"
+#include "learner/neighbourhood_reward.h"
 #include "learner/train_config.h"
 #include "sim/scene.h"
 
@@ -109,6 +110,7 @@ class RolloutCollector {
                        float* out) const;
 
   TrainConfig config_;
+  NeighbourhoodRule neighbourhood_rule_;
   std::unique_ptr<sim::Scene> scene_;
   Rng rng_;
   uint64_t episode_seed_;

@@ -71,6 +71,8 @@ void validate(const TrainConfig& c) {
               c.lcf_gradient == "per_minibatch",
           "lcf_gradient",
           "must be product_of_means, per_minibatch or per_sample, got '" + c.lcf_gradient + "'");
+  require(c.neighbourhood == "acted" || c.neighbourhood == "active_after_step", "neighbourhood",
+          "must be acted or active_after_step, got '" + c.neighbourhood + "'");
   require(c.matmul == "onednn" || c.matmul == "eigen", "matmul",
           "must be onednn or eigen, got '" + c.matmul + "'");
   require(c.precision == "auto" || c.precision == "fp32" || c.precision == "bf16", "precision",

@@ -32,6 +32,9 @@ struct TrainConfig {
   double gamma_individual = 0.99, gamma_neighbourhood = 0.99, gamma_global = 1.0;
   double lambda = 0.95;
   double neighbourhood_radius = 10.0;
+  // Who is a neighbour in r^N (learner/neighbourhood_reward.h): "acted" (every agent that acted
+  // this step) or "active_after_step" (the authors' code).
+  std::string neighbourhood = "acted";
   int hidden = 256;
   // LCF.
   double lcf_lr = 1e-4;

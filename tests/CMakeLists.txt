@@ -21,6 +21,7 @@ add_executable(copo_learner_tests
   dnnl_mlp_test.cpp
   network_backend_test.cpp
   progress_log_test.cpp
+  neighbourhood_reward_test.cpp
   ppo_losses_test.cpp
   gae_test.cpp
   copo_trainer_test.cpp
