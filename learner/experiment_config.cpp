@@ -97,6 +97,7 @@ TrainConfig from_proto(const proto::Experiment& e) {
   if (e.scene().has_delay_done()) c.scene.delay_done = e.scene().delay_done();
   if (e.scene().has_idm_fraction()) c.scene.idm_fraction = e.scene().idm_fraction();
   if (e.scene().has_respawn()) c.scene.respawn = e.scene().respawn();
+  if (e.scene().has_respawn_rule()) c.scene.respawn_rule = e.scene().respawn_rule();
   c.algorithm = parse_algorithm(e.algorithm());
 #define COPO_FROM(name) \
   if (e.has_##name()) c.name = e.name();
@@ -117,6 +118,7 @@ proto::Experiment to_proto(const TrainConfig& c) {
   s->set_delay_done(c.scene.delay_done);
   s->set_idm_fraction(c.scene.idm_fraction);
   s->set_respawn(c.scene.respawn);
+  s->set_respawn_rule(c.scene.respawn_rule);
   e.set_algorithm(algorithm_name(c.algorithm));
 #define COPO_TO(name) e.set_##name(c.name);
   COPO_EXPERIMENT_FIELDS(COPO_TO)

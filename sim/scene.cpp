@@ -469,6 +469,22 @@ void Scene::respawn() {
   // free upstream slot.
   int in_world = 0;
   for (const AgentState& a : agents_) in_world += a.phase != AgentPhase::kGone;
+  if (config_.respawn_rule == "one_random") {
+    if (in_world >= config_.num_agents) return;
+    std::vector<const SpawnSlot*> free;
+    for (const SpawnSlot& slot : network_->spawn_slots()) {
+      if (slot.index != 0 || !slot_free(slot)) continue;
+      const int space = network_->road(slot.road).parking_space;
+      if (space >= 0 && space_taken_by_[space] >= 0) continue;
+      free.push_back(&slot);
+    }
+    if (free.empty()) return;
+    const SpawnSlot& slot = *free[rng_.uniform_int(free.size())];
+    if (!spawn(slot.road, slot.lane, slot.s, 0.0, 0.0, 0.0, -1)) return;
+    if (!agents_.back().rule_based)
+      result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
+    return;
+  }
   for (const SpawnSlot& slot : network_->spawn_slots()) {
     if (in_world >= config_.num_agents) return;
     if (slot.index != 0 || !slot_free(slot)) continue;

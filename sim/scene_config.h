@@ -25,6 +25,10 @@ struct SceneConfig {
   int substeps = 5;          // physics substeps per env step
   double physics_dt = 0.02;  // seconds per substep
   bool respawn = true;
+  // "fill_in_order": every free entry slot, in the order of spawn_slots(), with a small random
+  // offset (this project's first rule). "one_random": at most one agent per env step, on a
+  // uniformly random free entry slot, placed exactly on it (MetaDrive's rule).
+  std::string respawn_rule = "fill_in_order";
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

@@ -1,6 +1,7 @@
 // Targeted behaviour of the scenes: crashes, leaving the road, reaching destinations, steering.
 #include <gtest/gtest.h>
 
+#include "common/config_error.h"
 #include "sim/route_follower.h"
 #include "sim/scene.h"
 #include "test_util.h"
@@ -149,6 +150,40 @@ TEST(SceneBehaviour, BadActionsAndIds) {
     for (int k = 0; k < r.obs_dim; ++k) ASSERT_TRUE(std::isfinite(a.obs[k]));
   std::vector<AgentAction> unknown = {{12345, {0, 0}}};
   EXPECT_THROW(scene.step(unknown), std::invalid_argument);
+}
+
+// The respawn rules: "one_random" spawns at most one agent per env step; "fill_in_order" fills
+// several free slots in one step when crashes free them together. Other names are refused.
+TEST(SceneBehaviour, RespawnRulesDifferInHowManySpawnPerStep) {
+  for (const std::string rule : {"fill_in_order", "one_random"}) {
+    SceneConfig c;
+    c.scene = "roundabout";
+    c.respawn_rule = rule;
+    Scene scene(c);
+    scene.reset(3);
+    Rng rng(1);
+    std::vector<AgentAction> actions;
+    int most = 0, spawned = 0;
+    for (int t = 0; t < 400; ++t) {
+      actions.clear();
+      for (const auto& a : scene.last().agents)
+        if (!a.done) actions.push_back({a.id, {static_cast<float>(rng.uniform(-1, 1)), 1.0f}});
+      int now = 0;
+      for (const auto& a : scene.step(actions).agents) now += a.spawned;
+      most = std::max(most, now);
+      spawned += now;
+    }
+    EXPECT_GT(spawned, 20) << rule;  // full throttle and random steering: many end and respawn
+    if (rule == "one_random")
+      EXPECT_EQ(most, 1);
+    else
+      EXPECT_GT(most, 1);
+  }
+  SceneConfig bad;
+  bad.respawn_rule = "all_at_once";
+  EXPECT_THROW(resolve_scene_config(bad), ConfigError);
+  apply_scene_override(bad, "respawn_rule=one_random");
+  EXPECT_EQ(resolve_scene_config(bad).respawn_rule, "one_random");
 }
 
 }  // namespace

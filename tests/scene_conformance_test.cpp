@@ -5,6 +5,7 @@
 #include <cstring>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "common/random.h"
 #include "sim/route_follower.h"
@@ -14,11 +15,14 @@
 namespace copo::sim {
 namespace {
 
-class SceneConformance : public ::testing::TestWithParam<std::string> {
+// Every scene, under both respawn rules.
+class SceneConformance : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {
  protected:
+  const std::string& scene_name() const { return std::get<0>(GetParam()); }
   SceneConfig config(int agents = -1) const {
     SceneConfig c;
-    c.scene = GetParam();
+    c.scene = scene_name();
+    c.respawn_rule = std::get<1>(GetParam());
     c.num_agents = agents;
     return c;
   }
@@ -33,7 +37,7 @@ class SceneConformance : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(SceneConformance, ResetSpawnsExactlyNumAgents) {
-  const int capacity = scene_spec(GetParam()).network->spawn_capacity();
+  const int capacity = scene_spec(scene_name()).network->spawn_capacity();
   for (int n : {1, 10, capacity}) {
     Scene scene(config(n));
     const StepResult& r = scene.reset(3);
@@ -61,8 +65,8 @@ TEST_P(SceneConformance, ObservationsBoundedAndFinite) {
                                                    {"tollgate", 156},
                                                    {"bottleneck", 96},
                                                    {"parking_lot", 91}};
-  ASSERT_TRUE(expected_dim.count(GetParam()));
-  const int dim = expected_dim.at(GetParam());
+  ASSERT_TRUE(expected_dim.count(scene_name()));
+  const int dim = expected_dim.at(scene_name());
   EXPECT_EQ(scene.obs_dim(), dim);
   Rng rng(5);
   std::vector<AgentAction> actions;
@@ -240,7 +244,7 @@ TEST_P(SceneConformance, DeadVehiclesStayForDelayDone) {
 
 // The episode ends once step >= horizon and every agent is done; no spawns after the horizon.
 TEST_P(SceneConformance, EpisodeEndsAsSpecified) {
-  SceneConfig c = config(std::min(20, scene_spec(GetParam()).network->spawn_capacity()));
+  SceneConfig c = config(std::min(20, scene_spec(scene_name()).network->spawn_capacity()));
   c.horizon = 60;
   Scene scene(c);
   Rng rng(3);
@@ -330,7 +334,12 @@ TEST_P(SceneConformance, NeighbourQueryMatchesBruteForce) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllScenes, SceneConformance, ::testing::ValuesIn(scene_names()));
+INSTANTIATE_TEST_SUITE_P(AllScenes, SceneConformance,
+                         ::testing::Combine(::testing::ValuesIn(scene_names()),
+                                            ::testing::Values("fill_in_order", "one_random")),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + std::get<1>(info.param);
+                         });
 
 }  // namespace
 }  // namespace copo::sim
