@@ -88,38 +88,22 @@ bool GemmDesc::operator<(const GemmDesc& o) const {
 const char* precision_name(Precision p) { return p == Precision::kBf16 ? "bf16" : "fp32"; }
 
 CpuMatmulSupport cpu_matmul_support() {
+  using dnnl::cpu_isa;
+  static const std::pair<cpu_isa, const char*> kNames[] = {
+      {cpu_isa::avx512_core_amx, "avx512_core_amx"},
+      {cpu_isa::avx512_core_bf16, "avx512_core_bf16"},
+      {cpu_isa::avx512_core_vnni, "avx512_core_vnni"},
+      {cpu_isa::avx512_core, "avx512_core"},
+      {cpu_isa::avx2_vnni, "avx2_vnni"},
+      {cpu_isa::avx2, "avx2"},
+      {cpu_isa::avx, "avx"},
+      {cpu_isa::sse41, "sse41"}};
+  const cpu_isa isa = dnnl::get_effective_cpu_isa();
   CpuMatmulSupport s;
-  const dnnl::cpu_isa isa = dnnl::get_effective_cpu_isa();
-  switch (isa) {
-    case dnnl::cpu_isa::avx512_core_amx:
-      s.isa = "avx512_core_amx";
-      break;
-    case dnnl::cpu_isa::avx512_core_bf16:
-      s.isa = "avx512_core_bf16";
-      break;
-    case dnnl::cpu_isa::avx512_core_vnni:
-      s.isa = "avx512_core_vnni";
-      break;
-    case dnnl::cpu_isa::avx512_core:
-      s.isa = "avx512_core";
-      break;
-    case dnnl::cpu_isa::avx2_vnni:
-      s.isa = "avx2_vnni";
-      break;
-    case dnnl::cpu_isa::avx2:
-      s.isa = "avx2";
-      break;
-    case dnnl::cpu_isa::avx:
-      s.isa = "avx";
-      break;
-    case dnnl::cpu_isa::sse41:
-      s.isa = "sse41";
-      break;
-    default:
-      s.isa = "other";
-      break;
-  }
-  s.native_bf16 = isa == dnnl::cpu_isa::avx512_core_amx || isa == dnnl::cpu_isa::avx512_core_bf16;
+  s.isa = "other";
+  for (const auto& [k, name] : kNames)
+    if (k == isa) s.isa = name;
+  s.native_bf16 = isa == cpu_isa::avx512_core_amx || isa == cpu_isa::avx512_core_bf16;
   return s;
 }
 
