@@ -6,6 +6,8 @@
 #include <numeric>
 #include <tuple>
 
+#include "common/logging.h"
+#include "common/nn/vector_kernels.h"
 #include "learner/checkpoint.h"
 #include "learner/experiment_config.h"
 #include "learner/gae.h"
@@ -244,7 +246,11 @@ IterationStats CopoTrainer::update(const Batch& b) {
   const Vec<float>* weights = nullptr;
   if (backend_->bf16()) {
     logp_base = gaussian_log_prob<float>(old_out, b.actions);
-    weight_values = (logp_base - b.logp).array().exp();
+    // Truncated at kMaxProximalWeight: a sample far off the learner's policy (an actor a few
+    // versions behind, or ahead of a learner resumed from an older checkpoint) counts at most
+    // that many times instead of overflowing the update (measured in sync mode: 1 +- 0.09).
+    weight_values =
+        (logp_base - b.logp).array().min(static_cast<float>(std::log(kMaxProximalWeight))).exp();
     weights = &weight_values;
   }
 
@@ -303,8 +309,14 @@ IterationStats CopoTrainer::update(const Batch& b) {
                                     weights ? &w : nullptr);
       });
       first_minibatch = false;
-      adams_[0].step(policy_.params(), policy_.grads());
-      backend_->load(PolicyNet::kCurrent);
+      // A non-finite gradient (an overflow on a hostile or degenerate batch) skips the step
+      // instead of turning the weights into NaN for good.
+      if (nn::all_finite(policy_.grads().data(), policy_.grads().size())) {
+        adams_[0].step(policy_.params(), policy_.grads());
+        backend_->load(PolicyNet::kCurrent);
+      } else {
+        ++st.skipped_steps;
+      }
       backend_->values_gradient(
           critic_in, streams, [&](int s, const Vec<float>& pred, Vec<float>& d_v) {
             const double vl = clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
@@ -312,7 +324,12 @@ IterationStats CopoTrainer::update(const Batch& b) {
                                                         config_.vf_clip, d_v);
             if (last_epoch) vloss_sum[s] += vl;
           });
-      for (int s = 0; s < streams; ++s) adams_[1 + s].step(values_[s].params(), values_[s].grads());
+      for (int s = 0; s < streams; ++s) {
+        if (nn::all_finite(values_[s].grads().data(), values_[s].grads().size()))
+          adams_[1 + s].step(values_[s].params(), values_[s].grads());
+        else
+          ++st.skipped_steps;
+      }
       backend_->load_values();
       if (last_epoch) {
         kl_sum += ps.mean_kl;
@@ -322,6 +339,9 @@ IterationStats CopoTrainer::update(const Batch& b) {
       }
     }
   }
+  if (st.skipped_steps > 0)
+    spdlog::warn("update {}: {} optimiser steps skipped (non-finite gradients)", iteration_ + 1,
+                 st.skipped_steps);
   st.mean_kl = kl_sum / std::max(1, minibatches);
   st.clip_fraction = clip_sum / std::max(1, minibatches);
   st.policy_loss = ploss_sum / std::max(1, minibatches);
@@ -416,6 +436,7 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
       double d_p, d_q;
       lcf_objective_gradient(lcf_, adv_i, adv_n, eps, mb, m, s_d, &d_p, &d_q);
       std::vector<double> params = {lcf_.p, lcf_.q}, grads = {-s * d_p, -s * d_q};
+      if (!std::isfinite(grads[0]) || !std::isfinite(grads[1])) continue;  // see update()
       lcf_adam_.step(params, grads);
       lcf_.p = params[0];
       lcf_.q = params[1];
@@ -465,6 +486,7 @@ double CopoTrainer::update_lcf_per_sample(const Batch& b, const Vec<float>& logp
     shuffle(order, rng_);
     for (int k : order) {
       std::vector<double> params = {lcf_.p, lcf_.q}, g = {-grads[k].first, -grads[k].second};
+      if (!std::isfinite(g[0]) || !std::isfinite(g[1])) continue;  // see update()
       lcf_adam_.step(params, g);
       lcf_.p = params[0];
       lcf_.q = params[1];

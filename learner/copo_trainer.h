@@ -30,7 +30,11 @@ struct IterationStats {
   // percentile of the ratio the loss uses, and the 99th percentile against the actors'
   // behaviour log-probabilities (they differ in bf16, where the loss uses the learner's own).
   double ratio_dev_p50 = 0, ratio_dev_p99 = 0, behaviour_ratio_dev_p99 = 0;
+  long skipped_steps = 0;  // optimiser steps skipped for a non-finite gradient
 };
+
+// bf16's decoupled-PPO weight pi_proximal / pi_behaviour is truncated here.
+inline constexpr double kMaxProximalWeight = 2.0;
 
 // Appends src to dst (segments and bootstrap indices re-based, metrics and env steps added).
 void append_batch(Batch& dst, const Batch& src);

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "common/config_error.h"
+#include "common/nn/vector_kernels.h"
 #include "learner/copo_trainer.h"
 #include "learner/experiment_config.h"
 
@@ -98,6 +100,29 @@ TEST(NetworkBackend, RatioStartsAtOne) {
       EXPECT_LT(s.behaviour_ratio_dev_p99, 0.2);
     }
   }
+}
+
+// Stale or hostile behaviour log-probabilities (an actor far behind the learner) must not blow
+// up the update: bf16's proximal weight is truncated, and a non-finite gradient skips its step.
+TEST(NetworkBackend, FarOffBehaviourLogProbabilitiesKeepTheNetworksFinite) {
+  for (const std::string precision : {"fp32", "bf16"}) {
+    if (precision == "bf16" && !avx512()) continue;
+    CopoTrainer t(small_config("onednn", precision));
+    Batch batch;
+    t.collector().collect(t.policy(), t.lcf(), batch);
+    for (int j = 0; j < batch.size(); j += 3) batch.logp(j) = -1e30f;  // pi_behaviour ~ 0
+    t.update(batch);
+    EXPECT_TRUE(nn::all_finite(t.policy().params().data(), t.policy().params().size()))
+        << precision;
+    for (int s = 0; s < 3; ++s)
+      EXPECT_TRUE(nn::all_finite(t.value(s).params().data(), t.value(s).params().size()));
+    EXPECT_TRUE(std::isfinite(t.lcf().p) && std::isfinite(t.lcf().q)) << precision;
+  }
+  const float ok[3] = {1.0f, -2.0f, 0.0f}, bad[3] = {1.0f, std::nanf(""), 0.0f};
+  const float inf[2] = {0.0f, -std::numeric_limits<float>::infinity()};
+  EXPECT_TRUE(nn::all_finite(ok, 3));
+  EXPECT_FALSE(nn::all_finite(bad, 3));
+  EXPECT_FALSE(nn::all_finite(inf, 2));
 }
 
 TEST(NetworkBackend, SettingsAreCheckedByName) {

@@ -67,6 +67,17 @@ COPO_CLONES void column_sums(const float* __restrict delta, size_t ld, size_t ro
   }
 }
 
+COPO_CLONES bool all_finite(const float* __restrict x, size_t n) {
+  // Exponent bits all ones: infinity or NaN. Branch-free, so the loop vectorises.
+  uint32_t bad = 0;
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t u;
+    std::memcpy(&u, &x[i], 4);
+    bad |= static_cast<uint32_t>((u & 0x7f800000u) == 0x7f800000u);
+  }
+  return bad == 0;
+}
+
 COPO_CLONES void adam_update(float* __restrict params, const float* __restrict grads,
                              double* __restrict m, double* __restrict v, size_t n, double lr,
                              double beta1, double beta2, double c1, double c2, double eps) {

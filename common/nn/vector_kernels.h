@@ -21,6 +21,9 @@ void tanh_backward(float* delta, size_t delta_ld, const float* h, size_t h_ld, s
 // bias_grad[j] = sum over rows of delta(row, j) (row-major, leading dimension ld).
 void column_sums(const float* delta, size_t ld, size_t rows, size_t cols, float* bias_grad);
 
+// True when every value is finite.
+bool all_finite(const float* x, size_t n);
+
 // One Adam step over n parameters: m, v in double (checkpointed), bias corrections c1 and c2
 // precomputed for this step.
 void adam_update(float* params, const float* grads, double* m, double* v, size_t n, double lr,
