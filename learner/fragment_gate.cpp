@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "learner/wire_format.h"
 
@@ -40,7 +41,15 @@ std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_
   }
   // Skipped sequence numbers: fragments of this sender that never arrived (the first is 0).
   const uint64_t expected = it == senders_.end() ? 0 : it->second.last + 1;
-  const long skipped = static_cast<long>(f.sequence_number() - expected);
+  // A hostile sequence number can skip up to 2^64: counted saturating, never overflowing.
+  const uint64_t skipped_u = f.sequence_number() - expected;
+  const long skipped = skipped_u > uint64_t(std::numeric_limits<long>::max())
+                           ? std::numeric_limits<long>::max()
+                           : static_cast<long>(skipped_u);
+  auto saturating_add = [](long& total, long add) {
+    total = add > std::numeric_limits<long>::max() - total ? std::numeric_limits<long>::max()
+                                                           : total + add;
+  };
   if (it == senders_.end()) {
     if (sender_order_.size() >= s_.max_senders) {  // bounded memory under a flood of senders
       senders_.erase(sender_order_.front());
@@ -51,8 +60,8 @@ std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_
   SenderStats& st = senders_[sender];
   st.last = f.sequence_number();
   ++st.received;
-  st.gaps += skipped;
-  gaps_ += skipped;
+  saturating_add(st.gaps, skipped);
+  saturating_add(gaps_, skipped);
   const long version = static_cast<long>(f.policy_version());
   if (f.policy_version() > static_cast<uint64_t>(current_version))
     return "policy version from the future";
