@@ -217,10 +217,10 @@ int main(int argc, char** argv) {
         "\"actor_inference_agents\": %d, \"actor_inference_eigen_us\": %.1f, "
         "\"actor_inference_onednn_us\": %.1f}\n",
         cpu_model().c_str(), nn::cpu_matmul_support().isa.c_str(), fast.backend.c_str(),
-        nn::precision_name(p), lcf_gradient.c_str(), threads, n, fast.seconds, fp32.seconds, ref.seconds,
-        ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0, fp32.seconds / fast.seconds,
-        n / fast.seconds, env_steps / fast.seconds, fast.gflop, achieved, peak, achieved / peak,
-        agents, infer_eigen, infer_onednn);
+        nn::precision_name(p), lcf_gradient.c_str(), threads, n, fast.seconds, fp32.seconds,
+        ref.seconds, ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0,
+        fp32.seconds / fast.seconds, n / fast.seconds, env_steps / fast.seconds, fast.gflop,
+        achieved, peak, achieved / peak, agents, infer_eigen, infer_onednn);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_learner_bench: error: %s\n", e.what());
     return 2;
