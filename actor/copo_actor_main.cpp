@@ -23,26 +23,15 @@
 #include "idl/copoPubSubTypes.h"
 #include "learner/experiment_config.h"
 #include "learner/heartbeat.h"
-#include "learner/rollout.h"
+#include "learner/sampler.h"
 #include "learner/wire_format.h"
-
-namespace {
-
-// Actor 0's first scene samples with the config's own seed, so that a synchronous run with one
-// actor reproduces copo_train; every other (actor, scene) pair gets an independent stream.
-uint64_t sampling_seed(uint64_t seed, int actor, int scene) {
-  if (actor == 0 && scene == 0) return seed;
-  return seed * 1000003ULL + 7919ULL * (static_cast<uint64_t>(actor) * 64 + scene + 1);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace std::chrono_literals;
   using Clock = std::chrono::steady_clock;
   CLI::App app{"Simulator actor: samples fragments for copo_learner"};
   std::string config_path, run_id = "run", log_level;
-  int actor_id = 0, fragment_length = 0, scenes = 1;
+  int actor_id = 0, fragment_length = 0, scenes = 0;
   double run_ahead = 2.0;
   double learner_timeout = 0, learner_silence = 3.0;
   copo::dds::DdsFlags dds;
@@ -51,11 +40,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1 << 20));
   app.add_option("--run-id", run_id, "DDS partition of the run");
   app.add_option("--fragment-length", fragment_length,
-                 "env steps per fragment (default: the divisor of the batch nearest to 200, so "
-                 "that fragments fill train batches exactly)")
+                 "env steps per fragment (default: the config's fragment_length)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--scenes", scenes, "scenes stepped by this actor, in turn")
-      ->check(CLI::Range(1, 64));
+  app.add_option("--scenes", scenes,
+                 "scenes stepped by this actor, in turn (default: the config's num_envs)")
+      ->check(CLI::Range(0, 64));
   app.add_option("--learner-timeout", learner_timeout,
                  "exit after this many seconds without a learner (0: wait for one forever)")
       ->check(CLI::NonNegativeNumber);
@@ -76,21 +65,13 @@ int main(int argc, char** argv) {
     o.partition = run_id;
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     const uint64_t digest = copo::learner::config_digest(c);  // as the learner computes it
-    const long c_batch = c.env_steps_per_batch;
-    if (fragment_length == 0) {
-      fragment_length = 1;
-      for (long d = 1; d <= c_batch; ++d)
-        if (c_batch % d == 0 && std::abs(d - 200) < std::abs(fragment_length - 200))
-          fragment_length = static_cast<int>(d);
-    }
-    c.env_steps_per_batch = fragment_length;
-    std::vector<std::unique_ptr<copo::learner::RolloutCollector>> collectors;
-    for (int k = 0; k < scenes; ++k) {
-      copo::learner::TrainConfig ck = c;
-      ck.seed = sampling_seed(c.seed, actor_id, k);
-      collectors.push_back(std::make_unique<copo::learner::RolloutCollector>(ck));
-    }
-    copo::nn::Mlp<float> policy({collectors[0]->obs_dim(), c.hidden, c.hidden, 4});
+    // The config's sampling layout unless the flags change it (learner/sampler.h).
+    if (scenes > 0) c.num_envs = scenes;
+    if (fragment_length > 0) c.fragment_length = fragment_length;
+    const long c_batch = c.batch_env_steps();
+    fragment_length = c.fragment_steps();
+    copo::learner::Sampler sampler(c, actor_id);
+    copo::nn::Mlp<float> policy({sampler.obs_dim(), c.hidden, c.hidden, 4});
     copo::learner::LcfDistribution lcf;
     // Inference on one thread (Eigen's and oneDNN's OpenMP), leaving the other cores to the
     // learner and the other actors.
@@ -120,8 +101,10 @@ int main(int argc, char** argv) {
     copo::learner::HeartbeatPublisher heartbeat(
         node.create_writer(heartbeat_topic, copo::dds::TopicKind::kStatus), me);
     copo::install_stop_handlers();
-    spdlog::info("actor {} of run {} on domain {}: {} scene(s), waiting for the first policy",
-                 actor_id, run_id, o.domain, scenes);
+    spdlog::info(
+        "actor {} of run {} on domain {}: {} scene(s) in turn, fragments of {} env steps, waiting "
+        "for the first policy",
+        actor_id, run_id, o.domain, sampler.num_envs(), fragment_length);
 
     uint64_t version = 0, sequence = 0;
     // A restarted actor is a new sender: its sequence numbers start again under a new incarnation.
@@ -151,20 +134,29 @@ int main(int argc, char** argv) {
             spdlog::warn("actor {}: policy update ignored: {}", actor_id, e.what());
           continue;
         }
+        // Synchronous: the learner says how many env steps each actor samples per version, in
+        // fragments of the layout's length (shorter when the share is shorter), scenes in turn.
+        int steps_now = fragment_length, fragments_now = 1;
+        if (u->synchronous() && u->sync_steps() > 0) {
+          const long share = static_cast<long>(u->sync_steps());
+          steps_now = static_cast<int>(std::min<long>(fragment_length, share));
+          fragments_now = static_cast<int>((share + steps_now - 1) / steps_now);
+          if (share % steps_now != 0 && bad_policies++ < 5)
+            spdlog::warn(
+                "actor {}: a synchronous share of {} env steps is not a whole number "
+                "of {}-step fragments; the batch will be larger",
+                actor_id, share, steps_now);
+        }
+        if (steps_now != sampler.fragment_length()) sampler.set_fragment_length(steps_now);
         if (!have_policy || u->version() != version) {
-          credit.on_version(u->version(), u->synchronous(), u->queued_fragments(), actors_alive());
+          credit.on_version(u->version(), u->synchronous(), u->queued_fragments(), actors_alive(),
+                            fragments_now);
           last_version_at = Clock::now();
         }
-        // Synchronous: the learner says how many env steps each actor samples per version.
-        const int steps_now = u->synchronous() && u->sync_steps() > 0
-                                  ? static_cast<int>(u->sync_steps())
-                                  : fragment_length;
-        for (auto& col : collectors) col->set_steps_per_collect(steps_now);
         version = u->version();
         have_policy = true;
-        for (auto& col : collectors)
-          if (u->num_agents() > 0 && u->num_agents() != col->num_agents())
-            col->set_num_agents(u->num_agents());
+        if (u->num_agents() > 0 && u->num_agents() != sampler.num_agents())
+          sampler.set_num_agents(u->num_agents());
         heartbeat.set_policy_version(version);
       }
       if (peers.learner_finished()) {
@@ -195,10 +187,9 @@ int main(int argc, char** argv) {
         last_version_at = Clock::now();
       }
       if (!have_policy || !may_send()) continue;
-      copo::learner::RolloutCollector& col = *collectors[sequence % collectors.size()];
       copo::learner::Batch b;
       const auto sample_from = Clock::now();
-      col.collect(policy, lcf, b);
+      sampler.collect_fragment(policy, lcf, b);
       busy_s += std::chrono::duration<double>(Clock::now() - sample_from).count();
       heartbeat.set_busy_fraction(busy_s /
                                   std::chrono::duration<double>(Clock::now() - start).count());

@@ -7,7 +7,8 @@
 // restarted learner's) grants the whole `run_ahead`: actors stay run_ahead - 1 batches ahead, so
 // the next batch is sampled while the learner trains on this one instead of after it. Production
 // follows consumption: the policy lag stays bounded, fast actors idle and leave the CPU to the
-// learner, slow ones keep sampling. Synchronous runs: exactly one fragment per version.
+// learner, slow ones keep sampling. Synchronous runs: exactly the actor's share of fragments per
+// version.
 #include <algorithm>
 #include <cstdint>
 
@@ -20,9 +21,12 @@ class SendCredit {
   SendCredit(double batch_fragments, double run_ahead)
       : batch_fragments_(batch_fragments), run_ahead_(run_ahead) {}
 
-  void on_version(uint64_t version, bool synchronous, uint32_t learner_backlog, int actors_alive) {
+  // sync_fragments: synchronous runs, the fragments this actor samples per version.
+  void on_version(uint64_t version, bool synchronous, uint32_t learner_backlog, int actors_alive,
+                  int sync_fragments = 1) {
     const double left = std::max(0.0, available(actors_alive));
     synchronous_ = synchronous;
+    sync_fragments_ = sync_fragments;
     sent_ = 0;
     if (!seen_ || version < version_) {  // the first version, or a learner resumed from earlier
       carry_ = run_ahead_ > 0 ? std::max(0.0, run_ahead_ - 1.0) * share(actors_alive) : 0.0;
@@ -40,7 +44,7 @@ class SendCredit {
   // while it restarted): one more fragment.
   void on_stall() { carry_ += 1.0; }
   double available(int actors_alive) const {
-    if (synchronous_) return 1.0 - sent_;
+    if (synchronous_) return static_cast<double>(sync_fragments_ - sent_);
     if (run_ahead_ <= 0) return 1e18;
     return (grant_ ? share(actors_alive) : 0.0) + carry_ - sent_;
   }
@@ -53,6 +57,7 @@ class SendCredit {
   uint64_t version_ = 0;
   double carry_ = 0;
   long sent_ = 0;
+  int sync_fragments_ = 1;
 };
 
 }  // namespace copo::actor

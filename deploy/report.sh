@@ -4,7 +4,10 @@
 # training, the evaluation of every final checkpoint (20 episodes, the paper's protocol), the
 # generalisation table with 0 / 25 / 50 / 75 % rule-based vehicles, trajectory figures of the
 # trained populations, and, for runs with snapshots (deploy/sweep.sh --snapshot-every), the test
-# success of every snapshot over training. Writes PNG, CSV and OUT/README.md, which gathers them.
+# success of every snapshot over training and the test success under three protocols side by side
+# (final checkpoint; mean of the last three; the authors' best of the top-5 snapshots by training
+# reward plus the final, which the published figures used: copo_eval --run-dir). Writes PNG, CSV
+# and OUT/README.md, which gathers them.
 # Usage: deploy/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -92,6 +95,33 @@ final_evaluation() {
   [ -f "$EVAL" ] || head -n 1 "$name.csv" > "$EVAL"
   awk -F, -v OFS=, -v path="$d/checkpoint.bin" 'NR > 1 { $NF = path; print }' "$name.csv" >> "$EVAL"
 }
+# The three test protocols of run $1 (label $2), for runs with snapshots, appended to $PROTO; kept
+# in OUT/protocols/ like the evaluations.
+PROTO="$OUT/protocols.csv"
+rm -f "$PROTO"
+protocol_evaluation() {
+  local d="$1" label="$2" name key tmp
+  compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
+  mkdir -p "$OUT/protocols"
+  name="$OUT/protocols/$(basename "$d")"
+  key="episodes $EPISODES label $label final $(cksum < "$d/checkpoint.bin") progress $(cksum < "$d/progress.csv") $(cd "$d/snapshots" && for f in checkpoint_*.bin; do printf '%s:%s ' "$f" "$(cksum < "$f")"; done)"
+  if kept "$name" "$key"; then
+    echo "report: $(basename "$d"): test protocols of an earlier report kept" >&2
+  else
+    tmp="$(mktemp -d)/protocols.csv"
+    # A run whose checkpoints disagree (e.g. another run's checkpoint copied in) is named and
+    # left out of the protocol table; the rest of the report goes on.
+    if ! "$BUILD/learner/copo_eval" --run-dir "$d" --episodes "$EPISODES" --label "$label" --protocol-csv "$tmp" > /dev/null; then
+      echo "report: $(basename "$d"): test protocols failed (the error above); left out" >&2
+      rm -rf "$(dirname "$tmp")" "$name.csv" "$name.key"
+      return 0
+    fi
+    mv "$tmp" "$name.csv" && rmdir "$(dirname "$tmp")"
+    echo "$key" > "$name.key"
+  fi
+  [ -f "$PROTO" ] || head -n 1 "$name.csv" > "$PROTO"
+  awk -F, -v OFS=, -v path="$d" 'NR > 1 { $1 = path; print }' "$name.csv" >> "$PROTO"
+}
 scenes=$(printf '%s\n' "${!GROUP[@]}" | cut -d' ' -f1 | sort -u)
 for scene in $scenes; do
   curves=() lcf_curves=() test_curves=()
@@ -111,6 +141,7 @@ for scene in $scenes; do
       picture=""
       [ "$d" = "$first" ] && picture="$OUT/${scene}_${key}_trajectory.png"
       final_evaluation "$d" "$(label "$key")" "$picture"
+      protocol_evaluation "$d" "$(label "$key")"
     done
   done
   if [ ${#lcf_curves[@]} -gt 0 ]; then
@@ -152,6 +183,24 @@ done
         print line
       }
     }' "$EVAL"
+  if [ -f "$PROTO" ]; then
+    echo
+    echo "## Test success under three protocols (runs with snapshots)"
+    echo
+    echo "Mean ± std over seeds of: (a) the final checkpoint; (b) the mean of the last three checkpoints;"
+    echo "(c) the authors' selection, which the published figures used: the top 5 snapshots by training"
+    echo "episode reward (mean of the 10 iterations up to each) plus the final, each evaluated with the"
+    echo "final LCF, the best reported. $EPISODES episodes per checkpoint. Rows: \\`$(basename "$PROTO")\\`."
+    echo
+    echo "| scene | algorithm | seeds | (a) final | (b) last 3 | (c) authors' best | failures / episode (a) |"
+    echo "|---|---|---|---|---|---|---|"
+    awk -F, 'NR > 1 { k = $3 SUBSEP $2; keys[k] = 1; n[k, $4]++; s[k, $4] += $7; q[k, $4] += $7 * $7; f[k, $4] += $10 }
+      function ms(k, p,   m, v) { if (!n[k, p]) return "-"; m = s[k, p] / n[k, p]; v = q[k, p] / n[k, p] - m * m
+        return sprintf("%.3f ± %.3f", m, v > 0 ? sqrt(v) : 0) }
+      END { for (k in keys) { split(k, p, SUBSEP)
+        printf("| %s | %s | %d | %s | %s | %s | %.1f |\n", p[1], p[2], n[k, "final"], ms(k, "final"), ms(k, "last3"),
+               ms(k, "authors"), n[k, "final"] ? f[k, "final"] / n[k, "final"] : 0) } }' "$PROTO" | sort
+  fi
   echo
   echo "## Runs"
   echo

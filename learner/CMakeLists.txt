@@ -1,5 +1,5 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
-add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp neighbourhood_reward.cpp copo_trainer.cpp network_backend.cpp progress_log.cpp evaluation.cpp progress_curves.cpp)
+add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp sampler.cpp neighbourhood_reward.cpp copo_trainer.cpp network_backend.cpp progress_log.cpp evaluation.cpp progress_curves.cpp eval_protocols.cpp)
 target_include_directories(copo_learner_core PUBLIC ${PROJECT_SOURCE_DIR})
 # OpenMP lets Eigen run the GEMMs on several threads (Eigen::setNbThreads).
 find_package(OpenMP REQUIRED)

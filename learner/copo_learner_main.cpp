@@ -1,6 +1,6 @@
 // copo_learner: the distributed learner. Publishes the policy, receives trajectory fragments from
 // the actors over Fast DDS, validates each one (run id, config digest, policy lag, sizes, finite
-// numbers) and counts rejects by reason, trains on every env_steps_per_batch env steps and
+// numbers) and counts rejects by reason, trains on every batch of env steps and
 // publishes the new policy; writes progress.csv and checkpoints like copo_train. With
 // --max-policy-lag 0 it is the synchronous on-policy trainer of the paper: only fragments of the
 // current policy are accepted and they are trained on in actor order, so a run is reproducible
@@ -98,10 +98,12 @@ int main(int argc, char** argv) {
     copo::learner::ProgressLog progress(run_dir + "/progress.csv", !resume_path.empty());
     const std::string ckpt_path = run_dir + "/checkpoint.bin";
     const bool synchronous = max_policy_lag == 0;
-    if (synchronous && c.env_steps_per_batch % sync_actors != 0)
+    // A batch is whole rounds of the sampling layout (learner/sampler.h).
+    const long batch_steps = c.batch_env_steps();
+    if (synchronous && batch_steps % sync_actors != 0)
       throw std::runtime_error("--sync-actors " + std::to_string(sync_actors) +
-                               " does not divide env_steps_per_batch " +
-                               std::to_string(c.env_steps_per_batch) + " of " + config_path);
+                               " does not divide the batch of " + std::to_string(batch_steps) +
+                               " env steps of " + config_path);
     const auto actor_timeout = std::chrono::milliseconds(static_cast<long>(actor_timeout_s * 1e3));
 
     copo::dds::DdsOptions o = dds_options;
@@ -147,7 +149,7 @@ int main(int argc, char** argv) {
           stage, n, digest);
       u.synchronous(synchronous);
       u.queued_fragments(static_cast<uint32_t>(inbox.size()));
-      u.sync_steps(synchronous ? c.env_steps_per_batch / sync_actors : 0);
+      u.sync_steps(synchronous ? batch_steps / sync_actors : 0);
       copo::dds::write_with_retry(policy_writer, &u);
       heartbeat.set_policy_version(static_cast<uint64_t>(trainer.iteration()));
     };
@@ -156,7 +158,7 @@ int main(int argc, char** argv) {
     spdlog::info(
         "learner {} on domain {}: waiting for fragments ({} env steps per batch, {}, {} GEMM "
         "threads)",
-        run_id, o.domain, c.env_steps_per_batch,
+        run_id, o.domain, batch_steps,
         synchronous ? "synchronous"
                     : "asynchronous, max policy lag " + std::to_string(max_policy_lag),
         gemm_threads);
@@ -169,6 +171,7 @@ int main(int argc, char** argv) {
     gs.max_policy_lag = max_policy_lag;
     gs.synchronous = synchronous;
     gs.sync_actors = sync_actors;
+    gs.sync_share = batch_steps / sync_actors;
     gs.max_transitions = max_transitions;
     copo::learner::FragmentGate gate(gs);
     std::map<long, ActorAccount> accounts;  // bounded: a flood of made-up actor ids is not kept
@@ -182,11 +185,11 @@ int main(int argc, char** argv) {
     auto last_wait_log = start;
     while (trainer.env_steps() < c.max_env_steps && !copo::stop_requested()) {
       std::vector<Part> parts;
-      std::vector<long> batch_actors;
+      std::map<long, long> steps_by_actor;  // env steps per actor in this batch
       long part_steps = 0;
       double lag_sum = 0, idle_s = 0;
       const auto iteration_from = std::chrono::steady_clock::now();
-      while (part_steps < c.env_steps_per_batch && !copo::stop_requested()) {
+      while (part_steps < batch_steps && !copo::stop_requested()) {
         for (const std::string& line : peers.changes(actor_timeout)) spdlog::info("{}", line);
         const auto wait_from = std::chrono::steady_clock::now();
         auto f = inbox.pop(200ms);
@@ -204,7 +207,7 @@ int main(int argc, char** argv) {
         const long actor = f->actor_id();
         const long current = trainer.iteration();
         Part p;
-        const std::string reason = gate.check(*f, current, batch_actors, &p.batch);
+        const std::string reason = gate.check(*f, current, steps_by_actor, &p.batch);
         if (!reason.empty()) {
           gate.reject(reason, *f);
           if (auto* a = account(actor)) ++a->rejected;
@@ -212,7 +215,7 @@ int main(int argc, char** argv) {
         }
         p.actor = actor;
         p.sequence = f->sequence_number();
-        batch_actors.push_back(actor);
+        steps_by_actor[actor] += p.batch.env_steps;
         const long version = static_cast<long>(f->policy_version());
         part_steps += p.batch.env_steps;
         lag_sum += current - version;
@@ -266,6 +269,17 @@ int main(int argc, char** argv) {
                  trainer.iteration(), trainer.env_steps());
     // Tell the actors the run is over (they exit) rather than letting them think we crashed.
     heartbeat.finish();
+    // Fragments that arrived while the last update ran (acknowledged to their actors, so counted
+    // as sent there) pass the gate too, for the per-sender accounting; they are not trained on.
+    for (auto f = inbox.pop(0ms); f; f = inbox.pop(0ms)) {
+      ++received;
+      copo::learner::Batch ignored;
+      const std::string reason = gate.check(*f, trainer.iteration(), {}, &ignored);
+      if (!reason.empty())
+        gate.reject(reason, *f);
+      else
+        ++unfinished;
+    }
     for (const auto& [k, v] : gate.rejected()) spdlog::info("rejected {} fragments: {}", v, k);
     for (const auto& [actor, a] : accounts)
       spdlog::info("actor {}: {} fragments trained on, {} rejected", actor, a.trained, a.rejected);
@@ -274,7 +288,7 @@ int main(int argc, char** argv) {
     // Every fragment that reached this process, accounted for (tests/churn_test.sh checks it).
     spdlog::info(
         "fragment accounting: {} received = {} trained on + {} rejected + {} in an unfinished "
-        "batch; besides, {} dropped (queue full) and {} still queued at the end",
+        "batch or queued at the end; besides, {} dropped (queue full) and {} still queued",
         received, fragments, gate.total_rejected(), unfinished, inbox.dropped(), inbox.size());
     if (received != fragments + gate.total_rejected() + unfinished)
       spdlog::error("fragment accounting does not add up");

@@ -112,10 +112,10 @@ int main(int argc, char** argv) {
                    trainer.iteration(), trainer.env_steps());
     };
     spdlog::info(
-        "training {} on {} ({} agents, obs {}), {} env steps, batch {} env steps, {} GEMM "
-        "threads, run dir {}",
+        "training {} on {} ({} agents, obs {}), {} env steps, batch {} env steps ({} scene(s) "
+        "in turn, fragments of {}), {} GEMM threads, run dir {}",
         algo, scene, c.scene.num_agents, trainer.collector().obs_dim(), c.max_env_steps,
-        c.env_steps_per_batch, gemm_threads, run_dir);
+        c.batch_env_steps(), c.num_envs, c.fragment_steps(), gemm_threads, run_dir);
     spdlog::info("learner matmuls: {} (precision setting '{}')", trainer.backend_description(),
                  c.precision);
     const auto start = std::chrono::steady_clock::now();

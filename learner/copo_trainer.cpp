@@ -97,8 +97,8 @@ void lcf_objective_gradient(const LcfDistribution& lcf, const Vec<float>& adv_i,
 
 CopoTrainer::CopoTrainer(const TrainConfig& config)
     : config_(config),
-      collector_(std::make_unique<RolloutCollector>(config)),
-      policy_({collector_->obs_dim(), config.hidden, config.hidden, 4}),
+      sampler_(std::make_unique<Sampler>(config)),
+      policy_({sampler_->obs_dim(), config.hidden, config.hidden, 4}),
       old_policy_(policy_.sizes()),
       lcf_adam_(2, {config.lcf_lr, 0.9, 0.999, 1e-8}),
       kl_coef_(config.kl_coef),
@@ -107,8 +107,7 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
   Rng init(config.seed);
   policy_.init_normc(init, 1.0, 0.01);
   for (int s = 0; s < 3; ++s) {
-    values_.emplace_back(
-        std::vector<int>{collector_->critic_dim(), config.hidden, config.hidden, 1});
+    values_.emplace_back(std::vector<int>{sampler_->critic_dim(), config.hidden, config.hidden, 1});
     values_.back().init_normc(init, 1.0, 0.01);
   }
   adams_.emplace_back(policy_.num_params(), nn::Adam<float>::Options{config.lr});
@@ -136,9 +135,9 @@ void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> b
 IterationStats CopoTrainer::train_iteration() {
   const auto t0 = Clock::now();
   if (config_.algorithm == Algorithm::kCl)
-    collector_->set_num_agents(
+    sampler_->set_num_agents(
         curriculum_agents(config_.scene.num_agents, env_steps_, config_.max_env_steps));
-  collector_->collect(policy_, lcf_, batch_);
+  sampler_->collect_batch(policy_, lcf_, batch_);
   const auto t1 = Clock::now();
   IterationStats st = train_on(batch_);
   st.sample_seconds = std::chrono::duration<double>(t1 - t0).count();
@@ -158,52 +157,6 @@ IterationStats CopoTrainer::train_on(const Batch& b) {
   st.metrics = b.metrics;
   st.update_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return st;
-}
-
-void append_batch(Batch& dst, const Batch& src) {
-  if (dst.size() == 0 && dst.segments.empty()) {
-    dst = src;
-    return;
-  }
-  if (dst.obs_dim != src.obs_dim || dst.critic_dim != src.critic_dim)
-    throw std::invalid_argument("append_batch: batches of different observation sizes");
-  const int n0 = dst.size(), b0 = static_cast<int>(dst.bootstrap_obs.cols());
-  auto cat = [](Mat<float>& a, const Mat<float>& b) {
-    if (b.cols() == 0) return;
-    Mat<float> out(b.rows(), a.cols() + b.cols());
-    if (a.cols() > 0) out.leftCols(a.cols()) = a;
-    out.rightCols(b.cols()) = b;
-    a.swap(out);
-  };
-  auto catv = [](Vec<float>& a, const Vec<float>& b) {
-    Vec<float> out(a.size() + b.size());
-    out << a, b;
-    a.swap(out);
-  };
-  cat(dst.obs, src.obs);
-  cat(dst.actions, src.actions);
-  catv(dst.logp, src.logp);
-  for (int s = 0; s < 3; ++s) catv(dst.rewards[s], src.rewards[s]);
-  catv(dst.lcf, src.lcf);
-  cat(dst.bootstrap_obs, src.bootstrap_obs);
-  if (dst.critic_obs.size() > 0 || src.critic_obs.size() > 0) {
-    cat(dst.critic_obs, src.critic_obs);
-    cat(dst.bootstrap_critic_obs, src.bootstrap_critic_obs);
-  }
-  cat(dst.position, src.position);
-  dst.step_of.insert(dst.step_of.end(), src.step_of.begin(), src.step_of.end());
-  dst.agent_of.insert(dst.agent_of.end(), src.agent_of.begin(), src.agent_of.end());
-  for (Segment s : src.segments) {
-    s.start += n0;
-    if (s.bootstrap >= 0) s.bootstrap += b0;
-    dst.segments.push_back(s);
-  }
-  dst.env_steps += src.env_steps;
-  EpisodeMetrics& m = dst.metrics;
-  m.agents_ended += src.metrics.agents_ended;
-  for (int k = 0; k < 5; ++k) m.by_termination[k] += src.metrics.by_termination[k];
-  m.reward_sum += src.metrics.reward_sum;
-  m.episodes += src.metrics.episodes;
 }
 
 namespace {
@@ -553,13 +506,18 @@ proto::Checkpoint CopoTrainer::checkpoint() const {
   c.set_agent_steps(agent_steps_);
   c.set_policy_version(iteration_);
   save_rng(rng_.state(), c.mutable_trainer_rng());
-  save_rng(collector_->rng().state(), c.mutable_sampler_rng());
-  c.set_next_episode_seed(collector_->next_episode_seed());
+  const std::vector<Sampler::EnvState> envs = sampler_->state();
+  save_rng(envs[0].rng, c.mutable_sampler_rng());
+  c.set_next_episode_seed(envs[0].next_episode_seed);
+  for (size_t k = 1; k < envs.size(); ++k) {
+    save_rng(envs[k].rng, c.add_more_sampler_rngs());
+    c.add_more_next_episode_seeds(envs[k].next_episode_seed);
+  }
   return c;
 }
 
 void CopoTrainer::restore(const proto::Checkpoint& c) {
-  const TrainConfig saved = from_proto(c.config());
+  const TrainConfig saved = from_saved_proto(c.config());
   if (saved.scene.scene != config_.scene.scene)
     throw CheckpointError("checkpoint is for scene '" + saved.scene.scene +
                           "', this run trains on '" + config_.scene.scene + "'");
@@ -567,6 +525,9 @@ void CopoTrainer::restore(const proto::Checkpoint& c) {
     throw CheckpointError(std::string("checkpoint is for algorithm '") +
                           algorithm_name(saved.algorithm) + "', this run uses '" +
                           algorithm_name(config_.algorithm) + "'");
+  if (const std::string d = training_difference(saved, config_); !d.empty())
+    throw CheckpointError("checkpoint was trained with other settings (" + d +
+                          "); resume with the run's own config");
   if (c.networks_size() != 4)
     throw CheckpointError("checkpoint has " + std::to_string(c.networks_size()) +
                           " networks, expected 4");
@@ -592,7 +553,15 @@ void CopoTrainer::restore(const proto::Checkpoint& c) {
   }
   if (c.lcf_adam().first_moment_size() != 2 || c.lcf_adam().second_moment_size() != 2)
     throw CheckpointError("checkpoint LCF optimiser state has the wrong size");
-  const Rng::State trainer_rng = load_rng(c.trainer_rng()), sampler_rng = load_rng(c.sampler_rng());
+  if (c.more_sampler_rngs_size() != c.more_next_episode_seeds_size() ||
+      c.more_sampler_rngs_size() + 1 != sampler_->num_envs())
+    throw CheckpointError("checkpoint has the sampling state of " +
+                          std::to_string(c.more_sampler_rngs_size() + 1) +
+                          " scenes, this run has " + std::to_string(sampler_->num_envs()));
+  const Rng::State trainer_rng = load_rng(c.trainer_rng());
+  std::vector<Sampler::EnvState> envs{{load_rng(c.sampler_rng()), c.next_episode_seed()}};
+  for (int k = 0; k < c.more_sampler_rngs_size(); ++k)
+    envs.push_back({load_rng(c.more_sampler_rngs(k)), c.more_next_episode_seeds(k)});
   for (int k = 0; k < 4; ++k) {
     nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
     const proto::Network& n = c.networks(k);
@@ -611,7 +580,7 @@ void CopoTrainer::restore(const proto::Checkpoint& c) {
   env_steps_ = c.env_steps();
   agent_steps_ = c.agent_steps();
   rng_.set_state(trainer_rng);
-  collector_->restore(sampler_rng, c.next_episode_seed());
+  sampler_->restore(envs);
 }
 
 }  // namespace copo::learner

@@ -2,7 +2,7 @@
 // One learner: the shared policy, the individual / neighbourhood / global value networks, one
 // Adam per network (equivalent to one Adam over all, Adam being element-wise), the LCF
 // distribution with its own Adam, and the adaptive KL coefficient. train_iteration() samples a
-// batch with the RolloutCollector and runs the PPO (IPO) or CoPO update on it.
+// batch with the Sampler and runs the PPO (IPO) or CoPO update on it.
 #include <memory>
 #include <vector>
 
@@ -12,6 +12,7 @@
 #include "learner/lcf.h"
 #include "learner/network_backend.h"
 #include "learner/rollout.h"
+#include "learner/sampler.h"
 #include "learner/train_config.h"
 
 namespace copo::learner {
@@ -35,9 +36,6 @@ struct IterationStats {
 
 // bf16's decoupled-PPO weight pi_proximal / pi_behaviour is truncated here.
 inline constexpr double kMaxProximalWeight = 2.0;
-
-// Appends src to dst (segments and bootstrap indices re-based, metrics and env steps added).
-void append_batch(Batch& dst, const Batch& src);
 
 // Advantages and value targets of a batch for one stream, from the value net's predictions.
 struct StreamTargets {
@@ -86,7 +84,9 @@ class CopoTrainer {
   double kl_coef() const { return kl_coef_; }
   long env_steps() const { return env_steps_; }
   long iteration() const { return iteration_; }
-  RolloutCollector& collector() { return *collector_; }
+  Sampler& sampler() { return *sampler_; }
+  // The first scene's collector (tests sample from it directly).
+  RolloutCollector& collector() { return sampler_->env(0); }
 
   // Everything needed to resume. The running episode is not saved: a resumed run starts the
   // next episode (with the next seed).
@@ -113,7 +113,7 @@ class CopoTrainer {
                                            const Vec<float>* weights);
 
   TrainConfig config_;
-  std::unique_ptr<RolloutCollector> collector_;
+  std::unique_ptr<Sampler> sampler_;
   nn::Mlp<float> policy_;
   nn::Mlp<float> old_policy_;  // the policy at the start of an update (the LCF step's theta_old)
   std::vector<nn::Mlp<float>> values_;

@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "common/config_error.h"
@@ -14,6 +15,8 @@
   X(seed) \
   X(max_env_steps) \
   X(env_steps_per_batch) \
+  X(num_envs) \
+  X(fragment_length) \
   X(sgd_epochs) \
   X(minibatch) \
   X(lr) \
@@ -83,6 +86,7 @@ TrainConfig preset(const std::string& name) {
     c.kl_coef = 0.2;
     c.neighbourhood_radius = 40.0;
     c.env_steps_per_batch = 1600;
+    c.scene.delay_done = 25;  // MetaDrive 0.2.5 keeps crashed cars 25 steps
     return c;
   }
   throw ConfigError("preset", "unknown preset '" + name + "' (known: paper, authors-code)");
@@ -98,6 +102,8 @@ TrainConfig from_proto(const proto::Experiment& e) {
   if (e.scene().has_idm_fraction()) c.scene.idm_fraction = e.scene().idm_fraction();
   if (e.scene().has_respawn()) c.scene.respawn = e.scene().respawn();
   if (e.scene().has_respawn_rule()) c.scene.respawn_rule = e.scene().respawn_rule();
+  if (e.scene().has_tollgate_metadrive_rules())
+    c.scene.tollgate_metadrive_rules = e.scene().tollgate_metadrive_rules();
   c.algorithm = parse_algorithm(e.algorithm());
 #define COPO_FROM(name) \
   if (e.has_##name()) c.name = e.name();
@@ -106,6 +112,52 @@ TrainConfig from_proto(const proto::Experiment& e) {
   c.scene = sim::resolve_scene_config(c.scene);
   validate(c);
   return c;
+}
+
+TrainConfig from_saved_proto(const proto::Experiment& saved) {
+  proto::Experiment e = saved;
+  if (!e.has_lcf_gradient()) e.set_lcf_gradient("product_of_means");
+  if (!e.has_neighbourhood()) e.set_neighbourhood("acted");
+  if (!e.scene().has_respawn_rule()) e.mutable_scene()->set_respawn_rule("fill_in_order");
+  if (!e.has_num_envs()) e.set_num_envs(1);
+  if (!e.has_fragment_length()) e.set_fragment_length(0);
+  return from_proto(e);
+}
+
+std::string training_difference(const TrainConfig& saved, const TrainConfig& resumed) {
+  proto::Experiment a = to_proto(saved), b = to_proto(resumed);
+  for (auto* e : {&a, &b}) {
+    e->clear_max_env_steps();
+    e->clear_matmul();
+    e->clear_precision();
+  }
+  // Field by field (the scene section's fields prefixed "scene."), in declaration order.
+  std::function<std::string(const google::protobuf::Message&, const google::protobuf::Message&,
+                            const std::string&)>
+      diff = [&](const google::protobuf::Message& x, const google::protobuf::Message& y,
+                 const std::string& prefix) -> std::string {
+    const auto* d = x.GetDescriptor();
+    const auto* rx = x.GetReflection();
+    const auto* ry = y.GetReflection();
+    for (int i = 0; i < d->field_count(); ++i) {
+      const auto* f = d->field(i);
+      if (f->is_repeated()) continue;
+      if (f->type() == google::protobuf::FieldDescriptor::TYPE_MESSAGE) {
+        const std::string inner =
+            diff(rx->GetMessage(x, f), ry->GetMessage(y, f), prefix + f->name() + ".");
+        if (!inner.empty()) return inner;
+        continue;
+      }
+      std::string vx, vy;
+      if (rx->HasField(x, f)) google::protobuf::TextFormat::PrintFieldValueToString(x, f, -1, &vx);
+      if (ry->HasField(y, f)) google::protobuf::TextFormat::PrintFieldValueToString(y, f, -1, &vy);
+      if (vx != vy)
+        return prefix + f->name() + ": " + (vx.empty() ? "unset" : vx) + " in the checkpoint, " +
+               (vy.empty() ? "unset" : vy) + " here";
+    }
+    return "";
+  };
+  return diff(a, b, "");
 }
 
 proto::Experiment to_proto(const TrainConfig& c) {
@@ -119,6 +171,7 @@ proto::Experiment to_proto(const TrainConfig& c) {
   s->set_idm_fraction(c.scene.idm_fraction);
   s->set_respawn(c.scene.respawn);
   s->set_respawn_rule(c.scene.respawn_rule);
+  s->set_tollgate_metadrive_rules(c.scene.tollgate_metadrive_rules);
   e.set_algorithm(algorithm_name(c.algorithm));
 #define COPO_TO(name) e.set_##name(c.name);
   COPO_EXPERIMENT_FIELDS(COPO_TO)

@@ -19,5 +19,14 @@ TrainConfig parse_experiment_text(const std::string& text, const std::string& so
 // The config as a message (written into checkpoints), and back.
 proto::Experiment to_proto(const TrainConfig& c);
 TrainConfig from_proto(const proto::Experiment& e);
+// A config saved in a checkpoint. A field it lacks was written before the field existed, and
+// takes the value the code used then rather than today's default (lcf_gradient
+// "product_of_means", neighbourhood "acted", respawn_rule "fill_in_order", one scene with the
+// batch's steps consecutive), so that an old run keeps its meaning when resumed or evaluated.
+TrainConfig from_saved_proto(const proto::Experiment& e);
+// The first setting in which `resumed` would train differently from `saved`, as
+// "neighbourhood: \"acted\" in the checkpoint, \"active_after_step\" here"; empty when they
+// agree. The step budget and where the products run (matmul, precision) may differ.
+std::string training_difference(const TrainConfig& saved, const TrainConfig& resumed);
 
 }  // namespace copo::learner

@@ -10,7 +10,7 @@
 namespace copo::learner {
 
 std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_version,
-                                const std::vector<long>& batch_actors, Batch* out) {
+                                const std::map<long, long>& batch_steps, Batch* out) {
   detail_.clear();
   if (f.run_id() != s_.run_id) return "run id";
   if (f.config_digest() != s_.config_digest) return "config digest";
@@ -69,8 +69,10 @@ std::string FragmentGate::check(const wire::TrajectoryFragment& f, long current_
   if (s_.synchronous) {
     if (f.actor_id() < 0 || f.actor_id() >= s_.sync_actors)
       return "actor outside the synchronous set";
-    if (std::find(batch_actors.begin(), batch_actors.end(), f.actor_id()) != batch_actors.end())
-      return "second fragment of an actor in a synchronous batch";
+    const auto in = batch_steps.find(f.actor_id());
+    if (in != batch_steps.end() &&
+        (s_.sync_share <= 0 || in->second + out->env_steps > s_.sync_share))
+      return "more than an actor's share of a synchronous batch";
   }
   return "";
 }

@@ -24,6 +24,7 @@ struct GateSettings {
   int max_policy_lag = 4;
   bool synchronous = false;
   int sync_actors = 1;
+  long sync_share = 0;  // env steps each synchronous actor samples per batch (0: one fragment)
   long max_transitions = 200000;  // per fragment (200 steps x 60 agents is 12,000)
   size_t max_senders = 4096;      // (actor, incarnation) pairs remembered for replay checks
 };
@@ -31,10 +32,11 @@ struct GateSettings {
 class FragmentGate {
  public:
   explicit FragmentGate(GateSettings s) : s_(std::move(s)) {}
-  // "" when accepted (then *out holds the batch), else the reason. `batch_actors`: the actors
-  // already in the batch being assembled (synchronous runs take one fragment from each).
+  // "" when accepted (then *out holds the batch), else the reason. `batch_steps`: env steps
+  // each actor already has in the batch being assembled (synchronous runs take each actor's
+  // share, in as many fragments as its layout makes, and no more).
   std::string check(const wire::TrajectoryFragment& f, long current_version,
-                    const std::vector<long>& batch_actors, Batch* out);
+                    const std::map<long, long>& batch_steps, Batch* out);
   // Counts a refusal and logs it rate-limited.
   void reject(const std::string& reason, const wire::TrajectoryFragment& f);
   const std::map<std::string, long>& rejected() const { return rejected_; }

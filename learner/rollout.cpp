@@ -284,4 +284,50 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   }
 }
 
+void append_batch(Batch& dst, const Batch& src) {
+  if (dst.size() == 0 && dst.segments.empty()) {
+    dst = src;
+    return;
+  }
+  if (dst.obs_dim != src.obs_dim || dst.critic_dim != src.critic_dim)
+    throw std::invalid_argument("append_batch: batches of different observation sizes");
+  const int n0 = dst.size(), b0 = static_cast<int>(dst.bootstrap_obs.cols());
+  auto cat = [](Mat<float>& a, const Mat<float>& b) {
+    if (b.cols() == 0) return;
+    Mat<float> out(b.rows(), a.cols() + b.cols());
+    if (a.cols() > 0) out.leftCols(a.cols()) = a;
+    out.rightCols(b.cols()) = b;
+    a.swap(out);
+  };
+  auto catv = [](Vec<float>& a, const Vec<float>& b) {
+    Vec<float> out(a.size() + b.size());
+    out << a, b;
+    a.swap(out);
+  };
+  cat(dst.obs, src.obs);
+  cat(dst.actions, src.actions);
+  catv(dst.logp, src.logp);
+  for (int s = 0; s < 3; ++s) catv(dst.rewards[s], src.rewards[s]);
+  catv(dst.lcf, src.lcf);
+  cat(dst.bootstrap_obs, src.bootstrap_obs);
+  if (dst.critic_obs.size() > 0 || src.critic_obs.size() > 0) {
+    cat(dst.critic_obs, src.critic_obs);
+    cat(dst.bootstrap_critic_obs, src.bootstrap_critic_obs);
+  }
+  cat(dst.position, src.position);
+  dst.step_of.insert(dst.step_of.end(), src.step_of.begin(), src.step_of.end());
+  dst.agent_of.insert(dst.agent_of.end(), src.agent_of.begin(), src.agent_of.end());
+  for (Segment s : src.segments) {
+    s.start += n0;
+    if (s.bootstrap >= 0) s.bootstrap += b0;
+    dst.segments.push_back(s);
+  }
+  dst.env_steps += src.env_steps;
+  EpisodeMetrics& m = dst.metrics;
+  m.agents_ended += src.metrics.agents_ended;
+  for (int k = 0; k < 5; ++k) m.by_termination[k] += src.metrics.by_termination[k];
+  m.reward_sum += src.metrics.reward_sum;
+  m.episodes += src.metrics.episodes;
+}
+
 }  // namespace copo::learner

@@ -60,6 +60,9 @@ struct Batch {
   int size() const { return static_cast<int>(obs.cols()); }
 };
 
+// Appends src to dst (segments and bootstrap indices re-based, metrics and env steps added).
+void append_batch(Batch& dst, const Batch& src);
+
 class RolloutCollector {
  public:
   explicit RolloutCollector(const TrainConfig& config);
@@ -76,6 +79,7 @@ class RolloutCollector {
   void set_steps_per_collect(int n) { config_.env_steps_per_batch = n; }
   // Sampling state for checkpoints; restoring it starts a fresh episode with the next seed.
   Rng& rng() { return rng_; }
+  const Rng& rng() const { return rng_; }
   uint64_t next_episode_seed() const { return episode_seed_; }
   void restore(const Rng::State& rng, uint64_t next_episode_seed);
 

@@ -47,6 +47,9 @@ void validate(const TrainConfig& c) {
   };
   require(c.max_env_steps > 0, "max_env_steps", "must be positive");
   require(c.env_steps_per_batch > 0, "env_steps_per_batch", "must be positive");
+  require(c.num_envs >= 1 && c.num_envs <= 64, "num_envs", "must be in [1, 64]");
+  require(c.fragment_length >= 0 && c.fragment_length <= 100000, "fragment_length",
+          "must be in [0, 100000] (0: the batch split over the scenes)");
   require(c.sgd_epochs > 0, "sgd_epochs", "must be positive");
   require(c.minibatch > 0, "minibatch", "must be positive");
   require(std::isfinite(c.lr) && c.lr > 0, "lr", "must be a positive number");

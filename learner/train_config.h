@@ -22,6 +22,21 @@ struct TrainConfig {
   uint64_t seed = 0;
   long max_env_steps = 1000000;
   int env_steps_per_batch = 1024;  // env steps (one step of the whole scene) per train batch
+  // Sampling layout (the authors' RLlib one): `num_envs` scenes stepped in turn, `fragment_length`
+  // env steps each (0: the batch split evenly over the scenes); every trajectory is cut at a
+  // fragment's end and bootstraps there. A batch is the whole rounds of num_envs fragments that
+  // reach env_steps_per_batch: 1024 with 4 x 200 is 2 rounds, 1600 env steps, as in the authors'
+  // runs. num_envs 1 with fragment_length 0 is this project's first layout (one scene, the
+  // batch's steps consecutive). Per sampler: each actor of a distributed run steps its own.
+  int num_envs = 4;
+  int fragment_length = 200;
+  int fragment_steps() const {
+    return fragment_length > 0 ? fragment_length : (env_steps_per_batch + num_envs - 1) / num_envs;
+  }
+  long batch_env_steps() const {
+    const long round = static_cast<long>(num_envs) * fragment_steps();
+    return (env_steps_per_batch + round - 1) / round * round;
+  }
   int sgd_epochs = 5;
   int minibatch = 512;  // agent transitions
   double lr = 3e-4;
@@ -33,8 +48,8 @@ struct TrainConfig {
   double lambda = 0.95;
   double neighbourhood_radius = 10.0;
   // Who is a neighbour in r^N (learner/neighbourhood_reward.h): "acted" (every agent that acted
-  // this step) or "active_after_step" (the authors' code).
-  std::string neighbourhood = "acted";
+  // this step, this project's first rule) or "active_after_step" (the authors' code, the default).
+  std::string neighbourhood = "active_after_step";
   int hidden = 256;
   // LCF.
   double lcf_lr = 1e-4;
@@ -42,9 +57,10 @@ struct TrainConfig {
   double lcf_init_degrees = 0.0;  // initial mean angle (and the fixed one for kCopoFixedLcf)
   double lcf_init_std = 0.1;
   // The LCF meta-gradient: "product_of_means" (s = g1 . g2 once over the batch), "per_minibatch"
-  // (s from each LCF minibatch, as the authors' code computes it; copo.md) or "per_sample"
+  // (s from each LCF minibatch, as the authors' code computes it; copo.md; the default) or
+  // "per_sample"
   // (learner/lcf_update.h says how they differ).
-  std::string lcf_gradient = "product_of_means";
+  std::string lcf_gradient = "per_minibatch";
   bool per_sample_lcf_gradient() const { return lcf_gradient == "per_sample"; }
   // The learner's matrix products: "onednn" or "eigen" (the fp32 reference); oneDNN's precision
   // "auto", "fp32" or "bf16" (common/nn/dnnl_gemm.h). Actors sample in fp32 either way.

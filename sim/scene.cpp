@@ -72,6 +72,8 @@ void Scene::clear_world() {
     physics_->add_static_box(b.x, b.y, b.heading, b.length, b.width, b.height);
   episode_step_ = 0;
   next_id_ = 0;
+  respawns_by_road_.assign(network_->num_roads(), 0);
+  shared_toll_steps_ = 0;
   result_.episode_done = false;
   counts_[0] = counts_[1] = PopulationCounts{};
 }
@@ -261,6 +263,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
     a.spawned_now = false;
     if (!a.alive()) continue;
     a.crashed = false;
+    a.hit_vehicle = false;
     a.last_x = a.x;
     a.last_y = a.y;
     a.last_heading = a.heading;
@@ -276,10 +279,14 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   for (int k = 0; k < config_.substeps; ++k) {
     physics_->substep(config_.physics_dt);
     for (auto [h0, h1] : physics_->contacts()) {
+      const bool two_vehicles = h0 >= 0 && h1 >= 0;  // else a booth (handle -1 - index)
       for (int h : {h0, h1}) {
         if (h < 0 || h >= static_cast<int>(vehicle_to_agent_.size())) continue;
         const int idx = vehicle_to_agent_[h];
-        if (idx >= 0 && agents_[idx].alive()) agents_[idx].crashed = true;
+        if (idx >= 0 && agents_[idx].alive()) {
+          agents_[idx].crashed = true;
+          agents_[idx].hit_vehicle |= two_vehicles;
+        }
       }
     }
   }
@@ -397,12 +404,14 @@ void Scene::compute_reward_and_termination(AgentState& a) {
     const bool inside = a.on_route && net.road(a.road).toll_block;
     if (inside) {
       a.toll_steps = a.toll_steps < 0 ? 1 : a.toll_steps + 1;
+      if (a.shares_toll_counter) ++shared_toll_steps_;
     } else if (a.in_toll_block) {
       left_toll_early = a.toll_steps < spec_.toll.wait_steps;
     }
     a.in_toll_block = inside;
   }
   Termination t = Termination::kNone;
+  bool penalised = true;
   const bool at_destination = a.on_route && a.route_pos + 1 == static_cast<int>(route.size());
   const Road& here = net.road(std::max(a.road, 0));
   const double success_s =
@@ -411,8 +420,11 @@ void Scene::compute_reward_and_termination(AgentState& a) {
     t = Termination::kSuccess;
   } else if (a.road < 0 || left_toll_early || touches_continuous_line(a)) {
     t = Termination::kOutOfRoad;
+    // MetaDrive's Tollgate ends an agent that left the booth block early without a penalty.
+    penalised = !(config_.tollgate_metadrive_rules && a.road >= 0 && !touches_continuous_line(a));
   } else if (a.crashed) {
     t = Termination::kCrash;
+    penalised = !config_.tollgate_metadrive_rules || a.hit_vehicle;  // a booth: no penalty
   } else if (a.age >= config_.max_agent_steps) {
     t = Termination::kMaxStep;
   }
@@ -422,7 +434,7 @@ void Scene::compute_reward_and_termination(AgentState& a) {
   const Lane& ref = a.on_route ? road.lanes[a.lane] : road.lanes[0];
   const double s_now = ref.local(p).s, s_last = ref.local(last).s;
   const RewardConfig& rc = config_.reward;
-  switch (t) {
+  switch (penalised ? t : Termination::kNone) {
     case Termination::kSuccess:
       a.reward = static_cast<float>(rc.success_reward);
       break;
@@ -481,6 +493,11 @@ void Scene::respawn() {
     if (free.empty()) return;
     const SpawnSlot& slot = *free[rng_.uniform_int(free.size())];
     if (!spawn(slot.road, slot.lane, slot.s, 0.0, 0.0, 0.0, -1)) return;
+    ++respawns_by_road_[slot.road];
+    if (config_.tollgate_metadrive_rules) {
+      agents_.back().shares_toll_counter = true;
+      shared_toll_steps_ = 0;
+    }
     if (!agents_.back().rule_based)
       result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
     return;
@@ -495,6 +512,11 @@ void Scene::respawn() {
     const double dl = rng_.uniform(-0.25, 0.25);
     if (!spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1)) continue;
     ++in_world;
+    ++respawns_by_road_[slot.road];
+    if (config_.tollgate_metadrive_rules) {
+      agents_.back().shares_toll_counter = true;
+      shared_toll_steps_ = 0;
+    }
     if (!agents_.back().rule_based)
       result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
   }

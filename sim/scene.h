@@ -122,6 +122,9 @@ class Scene {
   AgentId parking_space_holder(int space) const { return space_taken_by_.at(space); }
   // Total agents spawned in this episode (ids are 0 .. spawned-1).
   int agents_spawned() const { return next_id_; }
+  // Vehicles respawned on each road (by road id) in this episode, after the reset's initial
+  // placement: the inflow the respawn rule gives each entry.
+  const std::vector<int>& respawns_by_road() const { return respawns_by_road_; }
   const SceneTimings& timings() const { return timings_; }
   // This episode's tallies: rule_based = false for learning agents, true for the vehicles the
   // scene's rule-based driver controls (they never appear in step results).
@@ -157,6 +160,8 @@ class Scene {
   int obs_dim_ = 0;
   int episode_step_ = 0;
   AgentId next_id_ = 0;
+  std::vector<int> respawns_by_road_;
+  int shared_toll_steps_ = 0;  // tollgate_metadrive_rules: the respawned agents' shared counter
   std::vector<AgentState> agents_;  // in spawn order; alive and obstacle agents
   std::vector<int> id_to_index_;    // agent id -> index in agents_, -1 when gone
   std::vector<Obstacle> obstacles_;

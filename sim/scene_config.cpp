@@ -44,6 +44,8 @@ SceneConfig resolve_scene_config(const SceneConfig& in) {
           "must be positive (got " + std::to_string(c.max_agent_steps) + ")");
   require(c.respawn_rule == "fill_in_order" || c.respawn_rule == "one_random", "respawn_rule",
           "must be fill_in_order or one_random, got '" + c.respawn_rule + "'");
+  require(!c.tollgate_metadrive_rules || c.scene == "tollgate", "tollgate_metadrive_rules",
+          "applies to the tollgate only (this scene is " + c.scene + ")");
   require(c.delay_done >= 0, "delay_done",
           "must be zero or positive (got " + std::to_string(c.delay_done) + ")");
   require(std::isfinite(c.lidar_range) && c.lidar_range > 0 && c.lidar_range <= 500, "lidar_range",
@@ -91,6 +93,13 @@ void apply_scene_override(SceneConfig& c, const std::string& key_value) {
          c.respawn = val == "true";
        }},
       {"respawn_rule", [&] { c.respawn_rule = val; }},
+      {"tollgate_metadrive_rules",
+       [&] {
+         if (val != "true" && val != "false")
+           throw ConfigError("scene.tollgate_metadrive_rules",
+                             "expected true or false, got '" + val + "'");
+         c.tollgate_metadrive_rules = val == "true";
+       }},
       {"seed", [&] { c.seed = parse_number<uint64_t>(key, val); }},
       {"idm_fraction", [&] { as_double(c.idm_fraction); }},
       {"reward.progress_weight", [&] { as_double(c.reward.progress_weight); }},

@@ -27,8 +27,13 @@ struct SceneConfig {
   bool respawn = true;
   // "fill_in_order": every free entry slot, in the order of spawn_slots(), with a small random
   // offset (this project's first rule). "one_random": at most one agent per env step, on a
-  // uniformly random free entry slot, placed exactly on it (MetaDrive's rule).
-  std::string respawn_rule = "fill_in_order";
+  // uniformly random free entry slot, placed exactly on it (MetaDrive's rule, the default).
+  std::string respawn_rule = "one_random";
+  // Tollgate only: MetaDrive 0.2.5's task instead of the well-posed one. The "waited" flag of
+  // respawned agents reads one counter that they all share, incremented by each of them inside
+  // the booth block and reset at every respawn, and set only inside the block; leaving the block
+  // early and hitting a booth end the agent without the -10 (its step reward instead).
+  bool tollgate_metadrive_rules = false;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

@@ -100,7 +100,12 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
 
   if (layout.toll_flags) {
     *o++ = a.in_toll_block ? 1.0f : 0.0f;
-    *o++ = a.toll_steps >= spec_.toll.wait_steps ? 1.0f : 0.0f;
+    if (config_.tollgate_metadrive_rules) {
+      const int counter = a.shares_toll_counter ? shared_toll_steps_ : a.toll_steps;
+      *o++ = a.in_toll_block && counter > spec_.toll.wait_steps ? 1.0f : 0.0f;
+    } else {
+      *o++ = a.toll_steps >= spec_.toll.wait_steps ? 1.0f : 0.0f;
+    }
   }
 }
 

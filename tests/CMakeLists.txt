@@ -29,6 +29,8 @@ add_executable(copo_learner_tests
   checkpoint_test.cpp
   baselines_test.cpp
   evaluation_test.cpp
+  eval_protocols_test.cpp
+  sampler_test.cpp
   send_credit_test.cpp
 )
 target_compile_definitions(copo_learner_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

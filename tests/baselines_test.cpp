@@ -26,6 +26,8 @@ TrainConfig small(Algorithm algo) {
   c.scene = sim::resolve_scene_config(c.scene);
   c.algorithm = algo;
   c.env_steps_per_batch = 80;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.hidden = 16;
   return c;
 }

@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
     copo::learner::TrainConfig c = copo::learner::load_experiment_file(config_path);
     const uint64_t digest = copo::learner::config_digest(c);
     c.env_steps_per_batch = 50;
+    c.num_envs = 1;  // one scene, the batch's steps consecutive
+    c.fragment_length = 0;
     c.seed += 977;
     copo::learner::RolloutCollector collector(c);
     copo::nn::Mlp<float> policy({collector.obs_dim(), c.hidden, c.hidden, 4});

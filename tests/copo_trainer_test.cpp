@@ -118,6 +118,8 @@ TrainConfig small_copo_config() {
   c.scene = sim::resolve_scene_config(c.scene);
   c.algorithm = Algorithm::kCopo;
   c.env_steps_per_batch = 120;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.hidden = 32;
   c.minibatch = 64;
   c.sgd_epochs = 2;
@@ -395,6 +397,8 @@ TEST(CopoTrainer, PerSampleLcfGradientUpdatesTheLcf) {
 TEST(CopoTrainer, SameSeedAndThreadCountGiveBitIdenticalPolicies) {
   TrainConfig c = small_copo_config();
   c.env_steps_per_batch = 150;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.hidden = 64;
   c.minibatch = 512;
   const int threads = Eigen::nbThreads();

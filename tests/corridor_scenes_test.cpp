@@ -1,6 +1,9 @@
 // Scene rules of the Tollgate and the Bottleneck.
 #include <gtest/gtest.h>
 
+#include <map>
+
+#include "common/config_error.h"
 #include "sim/route_follower.h"
 #include "sim/scene.h"
 #include "test_util.h"
@@ -13,8 +16,11 @@ using test::lone_config;
 
 // Drives agent 0 along lane `lane` of the Tollgate at `speed_kmh`; when `wait` is set it stops
 // inside the toll block until the wait flag is up. Returns the agent's last step.
-AgentStep drive_tollgate(int lane, double speed_kmh, bool wait, std::vector<float>* block_rewards) {
-  Scene scene(lone_config("tollgate"));
+AgentStep drive_tollgate(int lane, double speed_kmh, bool wait, std::vector<float>* block_rewards,
+                         bool metadrive_rules = false) {
+  SceneConfig config = lone_config("tollgate");
+  config.tollgate_metadrive_rules = metadrive_rules;
+  Scene scene(config);
   const int entry = test::find_road(scene.network(), "east_entry");
   ManualSpawn spawn{entry, lane, 40.0, 0.0, 0.0, speed_kmh / 3.6, -1};
   scene.reset(1, {&spawn, 1});
@@ -59,6 +65,76 @@ TEST(Tollgate, DrivingIntoABoothIsACrash) {
   EXPECT_EQ(end.info.termination, Termination::kCrash);
   EXPECT_EQ(end.reward, -10.0f);
   EXPECT_LT(end.info.x, 112.0);
+}
+
+// tollgate_metadrive_rules: the same ends without the -10, and waiting still passes.
+TEST(TollgateMetaDriveRules, LeavingEarlyEndsOutOfRoadWithoutThePenalty) {
+  const AgentStep end = drive_tollgate(0, 20.0, false, nullptr, true);
+  EXPECT_EQ(end.info.termination, Termination::kOutOfRoad);
+  EXPECT_GT(end.reward, -1.0f);
+  EXPECT_GT(end.info.x, 117.0);
+}
+
+TEST(TollgateMetaDriveRules, ABoothEndsTheAgentWithoutThePenalty) {
+  const AgentStep end = drive_tollgate(1, 15.0, false, nullptr, true);
+  EXPECT_EQ(end.info.termination, Termination::kCrash);
+  EXPECT_GT(end.reward, -1.0f);
+}
+
+TEST(TollgateMetaDriveRules, WaitingInTheGatePasses) {
+  const AgentStep end = drive_tollgate(0, 10.0, true, nullptr, true);
+  EXPECT_EQ(end.info.termination, Termination::kSuccess) << termination_name(end.info.termination);
+}
+
+// Agents that wait in the block until their flag is up. The well-posed flag, once up, stays up
+// while the agent is inside; under MetaDrive's rules a respawn resets the counter that every
+// respawned agent reads, so some agent's flag drops back while it is still inside.
+int flags_dropped_inside(bool metadrive_rules) {
+  SceneConfig config;
+  config.scene = "tollgate";
+  config.num_agents = 12;
+  config.tollgate_metadrive_rules = metadrive_rules;
+  Scene scene(config);
+  scene.reset(3);
+  RouteFollower follower(12.0);
+  const int flag_inside = scene.obs_dim() - 2, flag_waited = scene.obs_dim() - 1;
+  std::map<AgentId, float> last_flag;
+  int dropped = 0, respawned_inside_with_flag = 0;
+  for (int t = 0; t < 1000; ++t) {
+    std::vector<AgentAction> acts;
+    for (const AgentStep& a : scene.last().agents) {
+      if (a.done) continue;
+      Action act = follower.act(scene, a.id);
+      if (a.obs[flag_inside] > 0.5f && a.obs[flag_waited] < 0.5f) act.throttle = -1.0f;
+      acts.push_back({a.id, act});
+    }
+    const StepResult& r = scene.step(acts);
+    for (const AgentStep& a : r.agents) {
+      if (a.done || a.obs[flag_inside] < 0.5f) {
+        last_flag.erase(a.id);
+        continue;
+      }
+      auto it = last_flag.find(a.id);
+      if (it != last_flag.end() && it->second > 0.5f && a.obs[flag_waited] < 0.5f) ++dropped;
+      respawned_inside_with_flag += a.obs[flag_waited] > 0.5f;
+      last_flag[a.id] = a.obs[flag_waited];
+    }
+    if (r.episode_done) break;
+  }
+  EXPECT_GT(respawned_inside_with_flag, 0) << "no agent ever waited long enough";
+  return dropped;
+}
+
+TEST(TollgateMetaDriveRules, ARespawnResetsTheSharedWaitFlag) {
+  EXPECT_EQ(flags_dropped_inside(false), 0);
+  EXPECT_GT(flags_dropped_inside(true), 0);
+}
+
+TEST(TollgateMetaDriveRules, RefusedOnOtherScenes) {
+  SceneConfig c;
+  c.scene = "roundabout";
+  c.tollgate_metadrive_rules = true;
+  EXPECT_THROW(resolve_scene_config(c), ConfigError);
 }
 
 TEST(Tollgate, BoothsAreSeenByTheLidar) {

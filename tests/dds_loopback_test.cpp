@@ -55,6 +55,8 @@ learner::Batch real_batch() {
   c.scene.scene = "roundabout";
   c.scene = sim::resolve_scene_config(c.scene);
   c.env_steps_per_batch = 60;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.hidden = 16;
   learner::CopoTrainer t(c);
   learner::Batch b;

@@ -26,6 +26,8 @@ small_config() {
 scene { name: "intersection" num_agents: 6 }
 algorithm: "copo"
 env_steps_per_batch: 200
+num_envs: 2
+fragment_length: 50
 hidden: 32
 max_env_steps: 100000
 CFG

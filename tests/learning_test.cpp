@@ -15,6 +15,8 @@ TrainConfig small_intersection(Algorithm algo) {
   c.algorithm = algo;
   c.seed = 3;
   c.env_steps_per_batch = 1024;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.max_env_steps = 40 * 1024;
   return c;
 }

@@ -45,12 +45,10 @@ TEST(NeighbourhoodReward, TheTwoRulesDifferOnEndingAgentsAndNewborns) {
   EXPECT_FLOAT_EQ(active[3], 0.0f);
   EXPECT_EQ(parse_neighbourhood_rule("acted"), NeighbourhoodRule::kActed);
   EXPECT_THROW(parse_neighbourhood_rule("all"), std::invalid_argument);
-  // In a config: "acted" by default, the authors' rule by name, anything else refused by field.
+  // In a config: the authors' rule by default, "acted" by name, anything else refused by field.
   const std::string base = "scene { name: \"intersection\" }\nalgorithm: \"copo\"\n";
-  EXPECT_EQ(parse_experiment_text(base, "x").neighbourhood, "acted");
-  EXPECT_EQ(
-      parse_experiment_text(base + "neighbourhood: \"active_after_step\"\n", "x").neighbourhood,
-      "active_after_step");
+  EXPECT_EQ(parse_experiment_text(base, "x").neighbourhood, "active_after_step");
+  EXPECT_EQ(parse_experiment_text(base + "neighbourhood: \"acted\"\n", "x").neighbourhood, "acted");
   try {
     parse_experiment_text(base + "neighbourhood: \"all\"\n", "cfg.pbtxt");
     FAIL() << "accepted";

@@ -20,6 +20,8 @@ TrainConfig small_config(const std::string& matmul, const std::string& precision
   c.scene = sim::resolve_scene_config(c.scene);
   c.algorithm = Algorithm::kCopo;
   c.env_steps_per_batch = 200;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.hidden = 64;
   c.minibatch = 256;
   c.sgd_epochs = 2;

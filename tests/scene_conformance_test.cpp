@@ -1,6 +1,7 @@
 // One conformance suite that every scene passes (later scenes join by name).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -15,13 +16,19 @@
 namespace copo::sim {
 namespace {
 
-// Every scene, under both respawn rules.
+// Every scene, under both respawn rules; the Tollgate also under MetaDrive's rules (the variant
+// "tollgate+metadrive_rules").
 class SceneConformance : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {
  protected:
-  const std::string& scene_name() const { return std::get<0>(GetParam()); }
+  std::string scene_name() const {
+    const std::string& v = std::get<0>(GetParam());
+    return v.substr(0, v.find('+'));
+  }
   SceneConfig config(int agents = -1) const {
     SceneConfig c;
     c.scene = scene_name();
+    c.tollgate_metadrive_rules =
+        std::get<0>(GetParam()).find("+metadrive_rules") != std::string::npos;
     c.respawn_rule = std::get<1>(GetParam());
     c.num_agents = agents;
     return c;
@@ -88,13 +95,17 @@ TEST_P(SceneConformance, ObservationsBoundedAndFinite) {
         ASSERT_GE(a.obs[k], 0.0f) << "obs[" << k << "]";
         ASSERT_LE(a.obs[k], 1.0f) << "obs[" << k << "]";
       }
-      // Terminal rewards replace the dense part.
+      // Terminal rewards replace the dense part (MetaDrive's Tollgate omits the -10 for a booth
+      // and for leaving the block early: then the step's dense reward, a few metres of progress).
       if (a.info.termination == Termination::kSuccess) {
         ASSERT_EQ(a.reward, 10.0f);
       }
       if (a.info.termination == Termination::kCrash ||
           a.info.termination == Termination::kOutOfRoad) {
-        ASSERT_EQ(a.reward, -10.0f);
+        if (config().tollgate_metadrive_rules && a.reward != -10.0f)
+          ASSERT_LE(std::abs(a.reward), 3.0f);
+        else
+          ASSERT_EQ(a.reward, -10.0f);
       }
       ++checked;
     }
@@ -334,11 +345,19 @@ TEST_P(SceneConformance, NeighbourQueryMatchesBruteForce) {
   }
 }
 
+std::vector<std::string> scene_variants() {
+  std::vector<std::string> v = scene_names();
+  v.push_back("tollgate+metadrive_rules");
+  return v;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllScenes, SceneConformance,
-                         ::testing::Combine(::testing::ValuesIn(scene_names()),
+                         ::testing::Combine(::testing::ValuesIn(scene_variants()),
                                             ::testing::Values("fill_in_order", "one_random")),
                          [](const auto& info) {
-                           return std::get<0>(info.param) + "_" + std::get<1>(info.param);
+                           std::string name = std::get<0>(info.param);
+                           std::replace(name.begin(), name.end(), '+', '_');
+                           return name + "_" + std::get<1>(info.param);
                          });
 
 }  // namespace

@@ -9,21 +9,21 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 export COPO_BUILD_DIR="$BUILD"
 fail() { echo "FAIL: $*"; tail -20 "$TMP/log" 2>/dev/null; exit 1; }
-sweep() { bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos "copo ipo" --out "$TMP/sweep" --snapshot-every 1024 "$@" > "$TMP/log" 2>&1; }
-sweep --steps 1024 || fail "sweep failed"
+sweep() { bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos "copo ipo" --out "$TMP/sweep" --snapshot-every 1600 "$@" > "$TMP/log" 2>&1; }
+sweep --steps 1600 || fail "sweep failed"
 for r in parking_lot_copo_s0 parking_lot_ipo_s0; do
   [ -f "$TMP/sweep/$r/done" ] && [ -s "$TMP/sweep/$r/checkpoint.bin" ] || fail "$r not finished"
 done
-sweep --steps 1024 || fail "second sweep failed"
+sweep --steps 1600 || fail "second sweep failed"
 [ "$(grep -c "finished, skipped" "$TMP/log")" -eq 2 ] || fail "finished runs were not skipped"
 # A longer budget for one run: it resumes (iterations continue) instead of starting over.
 rm "$TMP/sweep/parking_lot_ipo_s0/done"
-bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 2048 --out "$TMP/sweep" --snapshot-every 1024 > "$TMP/log" 2>&1 \
+bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 3200 --out "$TMP/sweep" --snapshot-every 1600 > "$TMP/log" 2>&1 \
   || fail "resumed sweep failed"
 iters=$(tail -n +2 "$TMP/sweep/parking_lot_ipo_s0/progress.csv" | cut -d, -f1 | tr '\n' ' ')
 [ "$iters" = "1 2 " ] || fail "iterations after resume: '$iters'"
 snaps=$(cd "$TMP/sweep/parking_lot_ipo_s0/snapshots" && ls | tr '\n' ' ')
-[ "$snaps" = "checkpoint_000001024.bin checkpoint_000002048.bin " ] || fail "snapshots: '$snaps'"
+[ "$snaps" = "checkpoint_000001600.bin checkpoint_000003200.bin " ] || fail "snapshots: '$snaps'"
 bash "$ROOT/deploy/sweep.sh" --snapshot-every x > "$TMP/log" 2>&1 && fail "--snapshot-every x accepted"
 grep -q "snapshot-every needs a whole number" "$TMP/log" || fail "bad --snapshot-every message"
 bash "$ROOT/deploy/sweep.sh" --shard 2/2 > "$TMP/log" 2>&1 && fail "--shard 2/2 accepted"
@@ -36,15 +36,22 @@ for f in README.md evaluation.csv parking_lot_success.png parking_lot_lcf.png \
   [ -s "$TMP/report/$f" ] || fail "report lacks $f"
 done
 grep -q "| CoPO | 50 % |" "$TMP/report/README.md" || fail "no generalisation row in the report"
-grep -q "parking_lot_ipo_s0 | 2048 |" "$TMP/report/README.md" || fail "no run row in the report"
+grep -q "parking_lot_ipo_s0 | 3200 |" "$TMP/report/README.md" || fail "no run row in the report"
 # Training success over the last 2 % of env steps (the authors' window): here only iteration 2.
 last=$(tail -n 1 "$TMP/sweep/parking_lot_ipo_s0/progress.csv" | cut -d, -f5 | awk '{ printf("%.3f", $1) }')
-grep -Eq "parking_lot_ipo_s0 \| 2048 \| [0-9]+h[0-9]{2}m \| [0-9.]+ \| $last \|" "$TMP/report/README.md" \
+grep -Eq "parking_lot_ipo_s0 \| 3200 \| [0-9]+h[0-9]{2}m \| [0-9.]+ \| $last \|" "$TMP/report/README.md" \
   || fail "training success of the last 2 % is not iteration 2's $last: $(grep parking_lot_ipo_s0 "$TMP/report/README.md")"
-[ "$(cut -d, -f1 "$TMP/report/test_curves/parking_lot_ipo_s0.csv" | tr '\n' ' ')" = "env_steps 1024 2048 " ] \
+[ "$(cut -d, -f1 "$TMP/report/test_curves/parking_lot_ipo_s0.csv" | tr '\n' ' ')" = "env_steps 1600 3200 " ] \
   || fail "test curve rows: $(cat "$TMP/report/test_curves/parking_lot_ipo_s0.csv")"
-grep -Eq "parking_lot_ipo_s0 \| 2048 \| .* \| [0-9.]+ \(1k, 2k\) \|" "$TMP/report/README.md" \
+grep -Eq "parking_lot_ipo_s0 \| 3200 \| .* \| [0-9.]+ \(1k, 3k\) \|" "$TMP/report/README.md" \
   || fail "no test success of the last snapshots in the run row"
+# The three test protocols, side by side, for the run with snapshots: the authors' selection is
+# the 2 snapshots (fewer than 5) plus the final, and the final protocol is the final checkpoint.
+grep -Eq "^\| parking_lot \| IPO \| 1 \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|" "$TMP/report/README.md" \
+  || fail "no protocol row: $(grep -A4 'three protocols' "$TMP/report/README.md")"
+grep -q "parking_lot_ipo_s0,IPO,parking_lot,authors,1600;3200,1," "$TMP/report/protocols.csv" \
+  || fail "authors' selection: $(cat "$TMP/report/protocols.csv")"
+grep -q "parking_lot_ipo_s0,IPO,parking_lot,final,3200,1," "$TMP/report/protocols.csv" || fail "final protocol row"
 # A second report keeps the evaluations of unchanged checkpoints and the test curves of unchanged
 # snapshots, and redoes both for another episode count or a changed checkpoint.
 cp "$TMP/report/test_curves/parking_lot_ipo_s0.csv" "$TMP/curve_before"
@@ -54,6 +61,7 @@ bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes
 [ "$(grep -c "test curve of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "test curves not kept"
 cmp -s "$TMP/curve_before" "$TMP/report/test_curves/parking_lot_ipo_s0.csv" || fail "kept curve changed"
 [ "$(grep -c "evaluation of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "evaluations not kept"
+[ "$(grep -c "test protocols of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "protocols not kept: $(grep protocols "$TMP/log")"
 cmp -s "$TMP/evaluation_before" "$TMP/report/evaluation.csv" || fail "kept evaluations changed"
 # Kept rows name the checkpoint where it is now.
 mv "$TMP/sweep" "$TMP/moved"
@@ -75,8 +83,8 @@ grep -q "parking_lot_ipo_s0: evaluation of an earlier report kept" "$TMP/log" &&
 # The IPO run started over with another seed: same snapshot names, other contents; its curve is
 # redone.
 rm -rf "$TMP/sweep/parking_lot_ipo_s0"
-"$BUILD/learner/copo_train" --config "$ROOT/deploy/configs/parking_lot_ipo.pbtxt" --seed 1 --steps 2048 \
-  --snapshot-every 1024 --run-dir "$TMP/sweep/parking_lot_ipo_s0" > "$TMP/log" 2>&1 || fail "retraining failed"
+"$BUILD/learner/copo_train" --config "$ROOT/deploy/configs/parking_lot_ipo.pbtxt" --seed 1 --steps 3200 \
+  --snapshot-every 1600 --run-dir "$TMP/sweep/parking_lot_ipo_s0" > "$TMP/log" 2>&1 || fail "retraining failed"
 bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0 \
   > "$TMP/log" 2>&1 || fail "report after retraining failed"
 grep -q "parking_lot_copo_s0: test curve of an earlier report kept" "$TMP/log" || fail "unchanged curve redone"

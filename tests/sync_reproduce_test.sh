@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Synchronous mode (max_policy_lag 0) is reproducible: one actor sampling the whole batch gives
 # the same policy, bit for bit, as copo_train with the same seed; two actors give the same
-# policy in two runs.
+# policy in two runs. The config's sampling layout is 2 scenes x 50-step fragments, 2 rounds per
+# 200-step batch (learner/sampler.h): the actor sends the same fragments in the same turn order.
 set -uo pipefail
 ROOT="$1" BUILD="$2"
 source "$ROOT/tests/dist_test_lib.sh"
@@ -10,15 +11,15 @@ trap 'rm -rf "$TMP"' EXIT
 small_config "$TMP/small.pbtxt"
 digest() { sed -n 's/.*policy parameter digest \([0-9a-f]*\).*/\1/p' "$1"; }
 fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -15 "$f"; done; exit 1; }
-# run NAME ACTORS FRAGMENT_LENGTH: a synchronous distributed run of 3 iterations.
+# run NAME ACTORS: a synchronous distributed run of 3 iterations, the config's layout.
 run() {
-  local name="$1" actors="$2" frag="$3" domain=$((40 + ($$ + RANDOM) % 20)) pids=()
+  local name="$1" actors="$2" domain=$((40 + ($$ + RANDOM) % 20)) pids=()
   "$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/$name" --run-id "$name-$$" \
     --domain "$domain" --max-policy-lag 0 --sync-actors "$actors" --steps 600 > "$TMP/$name.log" 2>&1 &
   local learner=$!
   for ((k = 0; k < actors; k++)); do
     "$BUILD/actor/copo_actor" --config "$TMP/small.pbtxt" --actor-id $k --run-id "$name-$$" \
-      --domain "$domain" --fragment-length "$frag" --learner-timeout 60 > "$TMP/$name-actor$k.log" 2>&1 &
+      --domain "$domain" --learner-timeout 60 > "$TMP/$name-actor$k.log" 2>&1 &
     pids+=($!)
   done
   timeout 120 tail --pid="$learner" -f /dev/null || { kill -KILL "$learner" "${pids[@]}"; fail "$name timed out"; }
@@ -27,12 +28,12 @@ run() {
 }
 "$BUILD/learner/copo_train" --config "$TMP/small.pbtxt" --steps 600 --run-dir "$TMP/single" > "$TMP/single.log" 2>&1 \
   || fail "copo_train failed"
-run one 1 200
+run one 1
 [ -n "$(digest "$TMP/single.log")" ] || fail "copo_train printed no digest"
 [ "$(digest "$TMP/single.log")" = "$(digest "$TMP/one.log")" ] \
   || fail "synchronous 1-actor run $(digest "$TMP/one.log") != copo_train $(digest "$TMP/single.log")"
-run two_a 2 100
-run two_b 2 100
+run two_a 2
+run two_b 2
 [ "$(digest "$TMP/two_a.log")" = "$(digest "$TMP/two_b.log")" ] \
   || fail "two synchronous 2-actor runs differ: $(digest "$TMP/two_a.log") vs $(digest "$TMP/two_b.log")"
 [ "$(digest "$TMP/two_a.log")" != "$(digest "$TMP/one.log")" ] || fail "2-actor run equals the 1-actor run (seeds not per actor?)"

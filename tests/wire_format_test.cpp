@@ -31,6 +31,8 @@ Batch collect(Algorithm algo, CopoTrainer** keep = nullptr) {
   c.scene = sim::resolve_scene_config(c.scene);
   c.algorithm = algo;
   c.env_steps_per_batch = 60;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.hidden = 16;
   static std::vector<std::unique_ptr<CopoTrainer>> trainers;
   trainers.push_back(std::make_unique<CopoTrainer>(c));

@@ -48,6 +48,8 @@ copo::learner::TrainConfig bench_config(const Args& a, int id) {
   c.scene.num_agents = a.agents;
   c.scene = copo::sim::resolve_scene_config(c.scene);
   c.env_steps_per_batch = a.fragment_length;
+  c.num_envs = 1;  // one scene, the batch's steps consecutive
+  c.fragment_length = 0;
   c.seed = 11 + id;
   return c;
 }
