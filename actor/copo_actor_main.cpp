@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     auto actors_alive = [&] { return peers.alive(copo::wire::ACTOR, std::chrono::seconds(3)); };
     auto may_send = [&] { return credit.may_send(actors_alive()); };
     auto last_version_at = Clock::now();
-    long bad_policies = 0, env_steps = 0;
+    long bad_policies = 0, uneven_warnings = 0, env_steps = 0;
     double busy_s = 0;  // sampling time, for the heartbeat's busy fraction
     auto silent_since = Clock::now();
     const auto start = Clock::now();
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
           const long share = static_cast<long>(u->sync_steps());
           steps_now = static_cast<int>(std::min<long>(fragment_length, share));
           fragments_now = static_cast<int>((share + steps_now - 1) / steps_now);
-          if (share % steps_now != 0 && bad_policies++ < 5)
+          if (share % steps_now != 0 && uneven_warnings++ < 5)
             spdlog::warn(
                 "actor {}: a synchronous share of {} env steps is not a whole number "
                 "of {}-step fragments; the batch will be larger",

@@ -21,7 +21,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
-RESUME="" LAG=4 SCENES=1 SNAPSHOT=0 EXTRA=() SECURE=() LEARNER_THREADS=0
+RESUME="" LAG=4 SCENES=0 SNAPSHOT=0 EXTRA=() SECURE=() LEARNER_THREADS=0
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
