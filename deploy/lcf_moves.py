@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """How the LCF moves: per run, the LCF mean's step per iteration (std, degrees), its drift (mean
-step per iteration) with a t value (drift over the steps' standard error), the LCF mean at a
+step per iteration, and per 100 k env steps to compare batch sizes) with a t value (drift over
+the steps' standard error, as if the steps were independent), the LCF mean at a
 given env step and at the end. Reads our progress.csv files and the authors' RLlib progress.csv
 (columns timesteps_total and info/learner/svo, in units of 90 degrees), up to --max-steps env
 steps so that runs of different lengths compare over the same span. Prints a Markdown table;
@@ -55,8 +56,8 @@ def main():
     p.add_argument("groups", nargs="+")
     a = p.parse_args()
     print("| group | run | iterations | LCF step / iteration (std, °) | drift (° / iteration) | t | "
-          "LCF at the end (°) |")
-    print("|---|---|---|---|---|---|---|")
+          "drift (° / 100 k env steps) | LCF at the end (°) |")
+    print("|---|---|---|---|---|---|---|---|")
     for g in a.groups:
         if "=" not in g:
             sys.exit("lcf_moves.py: a group is LABEL=RUN[,RUN...], got '%s'" % g)
@@ -64,9 +65,10 @@ def main():
         for run in runs.split(","):
             rows = load(run, a.max_steps)
             sd, drift, t = moves(rows)
-            print("| %s | %s | %d | %.2f | %+.3f | %.1f | %.1f |" % (
+            per_iter = rows[-1]["env_steps"] / len(rows) if rows else float("nan")
+            print("| %s | %s | %d | %.2f | %+.3f | %.1f | %+.1f | %.1f |" % (
                 label, os.path.basename(os.path.normpath(run)), len(rows), sd, drift, t,
-                rows[-1]["lcf"] if rows else float("nan")))
+                drift * 1e5 / per_iter, rows[-1]["lcf"] if rows else float("nan")))
             if a.authors_csv and "info/learner/svo" in open(
                     run if run.endswith(".csv") else os.path.join(run, "progress.csv")).readline():
                 with open(a.authors_csv, "w") as f:
