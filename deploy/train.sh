@@ -81,7 +81,7 @@ else
 import re, sys
 src, dst, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
 text = open(src).read()
-scene_keys = {"num_agents", "horizon", "max_agent_steps", "delay_done", "idm_fraction", "respawn", "respawn_rule"}
+scene_keys = {"num_agents", "horizon", "max_agent_steps", "delay_done", "idm_fraction", "respawn", "respawn_rule", "tollgate_metadrive_rules"}
 for kv in sets:
     if "=" not in kv:
         sys.exit("train.sh: --set needs key=value, got '%s'" % kv)

@@ -6,10 +6,11 @@
 # heartbeats' busy fraction), the share of the learner's wall-clock spent waiting for fragments,
 # the learner's precision and oneDNN ISA, and the CPU model.
 # Usage: tests/bench/train_speed.sh [--steps N] [--actors N] [--learner-threads N]
-#          [--precision auto|fp32|bf16] [--matmul onednn|eigen] [--json]
+#          [--precision auto|fp32|bf16] [--matmul onednn|eigen] [--set key=value ...] [--json]
+#   --set  a config override passed to deploy/train.sh (e.g. num_envs=1 for another layout)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-STEPS=51200 ACTORS=1 THREADS=0 PRECISION=auto MATMUL=onednn
+STEPS=51200 ACTORS=1 THREADS=0 PRECISION=auto MATMUL=onednn SETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) STEPS="$2"; shift 2 ;;
@@ -17,8 +18,9 @@ while [ $# -gt 0 ]; do
     --learner-threads) THREADS="$2"; shift 2 ;;
     --precision) PRECISION="$2"; shift 2 ;;
     --matmul) MATMUL="$2"; shift 2 ;;
+    --set) SETS+=(--set "$2"); shift 2 ;;
     --json) shift ;;  # the output is JSON either way
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "train_speed.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -27,7 +29,7 @@ trap 'rm -rf "$TMP"' EXIT
 DOMAIN=$((30 + $$ % 50))
 bash "$ROOT/deploy/train.sh" --scene intersection --algo copo --actors "$ACTORS" --steps "$STEPS" \
   --learner-threads "$THREADS" --domain "$DOMAIN" --run-dir "$TMP/run" \
-  --set "precision=\"$PRECISION\"" --set "matmul=\"$MATMUL\"" > "$TMP/out.log" 2>&1 \
+  --set "precision=\"$PRECISION\"" --set "matmul=\"$MATMUL\"" "${SETS[@]}" > "$TMP/out.log" 2>&1 \
   || { tail -20 "$TMP/out.log" >&2; echo "train_speed.sh: the training run failed" >&2; exit 1; }
 matmuls="$(grep -o 'learner matmuls: .*' "$TMP/run/learner.log" | head -1 | sed 's/learner matmuls: //')"
 python3 - "$TMP/run/progress.csv" "$matmuls" "$ACTORS" <<'PY'
