@@ -39,13 +39,27 @@ EvaluationSummary evaluate_loaded(copo::learner::CopoTrainer& trainer,
   copo::sim::SceneConfig sc = c.scene;
   sc.idm_fraction = idm_fraction;
   if (num_agents > 0) sc.num_agents = num_agents;
-  copo::sim::Scene s(copo::sim::resolve_scene_config(sc));
+  sc = copo::sim::resolve_scene_config(sc);
+  copo::sim::Scene s(sc);
+  const int wanted = trainer.policy().input_size() - (c.uses_lcf() ? 1 : 0);
+  if (s.obs_dim() != wanted)
+    throw std::runtime_error("its policy expects observations of " + std::to_string(wanted) +
+                             " values, " + sc.scene + " gives " + std::to_string(s.obs_dim()));
   copo::Rng rng(seed * 7919ULL + 0xE7A1ULL);
   std::vector<copo::learner::EpisodeOutcome> eps;
   for (int e = 0; e < episodes; ++e)
     eps.push_back(copo::learner::run_episode(s, c, trainer.policy(), lcf,
                                              1000000007ULL + seed * 100003ULL + e, rng));
   return copo::learner::summarise(std::move(eps));
+}
+
+// Opens `path` for appending rows, writing `header` first when the file is new.
+std::ofstream open_csv(const std::string& path, const char* header) {
+  const bool fresh = !std::filesystem::exists(path);
+  std::ofstream out(path, std::ios::app);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  if (fresh) out << header;
+  return out;
 }
 
 int evaluate_run(const std::string& run_dir, const std::vector<std::string>& protocols,
@@ -126,12 +140,9 @@ int evaluate_run(const std::string& run_dir, const std::vector<std::string>& pro
     rows.push_back(row);
   }
   if (!csv_path.empty()) {
-    const bool fresh = !std::filesystem::exists(csv_path);
-    std::ofstream out(csv_path, std::ios::app);
-    if (!out) throw std::runtime_error("cannot write " + csv_path);
-    if (fresh)
-      out << "run,algorithm,scene,protocol,checkpoints,episodes,success,crash,out_of_road,"
-             "failures,reward\n";
+    std::ofstream out = open_csv(csv_path,
+                                 "run,algorithm,scene,protocol,checkpoints,episodes,success,crash,"
+                                 "out_of_road,failures,reward\n");
     for (const Row& r : rows)
       out << run_dir << ',' << label << ',' << c.scene.scene << ',' << r.protocol << ','
           << r.checkpoints << ',' << episodes << ',' << r.success << ',' << r.crash << ','
@@ -207,22 +218,12 @@ int main(int argc, char** argv) {
     const std::string algo = label.empty() ? copo::learner::algorithm_name(c.algorithm) : label;
     std::vector<std::pair<double, copo::learner::EvaluationSummary>> results;
     for (double f : fractions) {
-      copo::sim::SceneConfig sc = c.scene;
-      sc.idm_fraction = f;
-      if (num_agents > 0) sc.num_agents = num_agents;
-      sc = copo::sim::resolve_scene_config(sc);
-      copo::sim::Scene s(sc);
-      const int wanted = trainer.policy().input_size() - (c.uses_lcf() ? 1 : 0);
-      if (s.obs_dim() != wanted)
-        throw std::runtime_error("checkpoint " + ckpt_path +
-                                 ": its policy expects observations of " + std::to_string(wanted) +
-                                 " values, " + sc.scene + " gives " + std::to_string(s.obs_dim()));
-      copo::Rng rng(seed * 7919ULL + 0xE7A1ULL);
-      std::vector<copo::learner::EpisodeOutcome> eps;
-      for (int e = 0; e < episodes; ++e)
-        eps.push_back(copo::learner::run_episode(s, c, trainer.policy(), trainer.lcf(),
-                                                 1000000007ULL + seed * 100003ULL + e, rng));
-      results.emplace_back(f, copo::learner::summarise(std::move(eps)));
+      try {
+        results.emplace_back(
+            f, evaluate_loaded(trainer, c, trainer.lcf(), episodes, seed, f, num_agents));
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("checkpoint " + ckpt_path + ": " + e.what());
+      }
       const auto& r = results.back().second;
       std::printf(
           "%s %s idm %.2f | %d episodes | success %.3f±%.3f crash %.3f±%.3f out %.3f±%.3f "
@@ -280,13 +281,11 @@ int main(int argc, char** argv) {
       if (!(out << j.str())) throw std::runtime_error("cannot write " + json_path);
     }
     if (!csv_path.empty()) {
-      const bool fresh = !std::filesystem::exists(csv_path);
-      std::ofstream out(csv_path, std::ios::app);
-      if (!out) throw std::runtime_error("cannot write " + csv_path);
-      if (fresh)
-        out << "algorithm,scene,idm_fraction,env_steps,episodes,success_mean,success_std,"
-               "crash_mean,out_of_road_mean,max_step_mean,reward_mean,failures_mean,"
-               "failures_std,efficiency_mean,safety_mean,checkpoint\n";
+      std::ofstream out = open_csv(
+          csv_path,
+          "algorithm,scene,idm_fraction,env_steps,episodes,success_mean,success_std,crash_mean,"
+          "out_of_road_mean,max_step_mean,reward_mean,failures_mean,failures_std,efficiency_mean,"
+          "safety_mean,checkpoint\n");
       for (const auto& [f, r] : results)
         out << algo << ',' << c.scene.scene << ',' << f << ',' << trainer.env_steps() << ','
             << episodes << ',' << r.success.mean << ',' << r.success.std << ',' << r.crash.mean

@@ -234,10 +234,12 @@ int main(int argc, char** argv) {
           return std::tie(a.actor, a.sequence) < std::tie(b.actor, b.sequence);
         });
       copo::learner::Batch acc;
+      std::vector<const copo::learner::Batch*> batch_parts;
       for (const Part& p : parts) {
-        copo::learner::append_batch(acc, p.batch);
+        batch_parts.push_back(&p.batch);
         if (auto* a = account(p.actor)) ++a->trained;
       }
+      copo::learner::concat_batches(batch_parts, acc);
       fragments += static_cast<long>(parts.size());
       const int batch_agents = agents_now();
       const long before = trainer.env_steps();

@@ -13,13 +13,22 @@ NeighbourhoodRule parse_neighbourhood_rule(const std::string& name) {
 
 std::vector<float> neighbourhood_rewards(const sim::StepResult& step, double radius,
                                          NeighbourhoodRule rule) {
+  std::vector<float> out;
+  std::vector<const sim::AgentStep*> candidates;
+  neighbourhood_rewards(step, radius, rule, out, candidates);
+  return out;
+}
+
+void neighbourhood_rewards(const sim::StepResult& step, double radius, NeighbourhoodRule rule,
+                           std::vector<float>& out,
+                           std::vector<const sim::AgentStep*>& candidates) {
   const bool active = rule == NeighbourhoodRule::kActiveAfterStep;
   // Who may be a neighbour, and the reward each brings.
-  std::vector<const sim::AgentStep*> candidates;
+  candidates.clear();
   for (const auto& b : step.agents)
     if (active ? !b.done : !b.spawned) candidates.push_back(&b);
   const double r2 = radius * radius;
-  std::vector<float> out;
+  out.clear();
   for (const auto& a : step.agents) {
     if (a.spawned) continue;
     double sum = 0.0;
@@ -36,7 +45,6 @@ std::vector<float> neighbourhood_rewards(const sim::StepResult& step, double rad
     }
     out.push_back(count > 0 ? static_cast<float>(sum / count) : 0.0f);
   }
-  return out;
 }
 
 }  // namespace copo::learner

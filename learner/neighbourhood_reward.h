@@ -18,7 +18,11 @@ enum class NeighbourhoodRule { kActed, kActiveAfterStep };
 // "acted" or "active_after_step"; throws std::invalid_argument otherwise.
 NeighbourhoodRule parse_neighbourhood_rule(const std::string& name);
 
-// r^N of every agent of `step` that acted (not spawned), in the order of step.agents.
+// r^N of every agent of `step` that acted (not spawned), in the order of step.agents, into
+// `out`; `candidates` is scratch. Both keep their capacity, so the step loop allocates nothing.
+void neighbourhood_rewards(const sim::StepResult& step, double radius, NeighbourhoodRule rule,
+                           std::vector<float>& out, std::vector<const sim::AgentStep*>& candidates);
+// The same, returned (tests).
 std::vector<float> neighbourhood_rewards(const sim::StepResult& step, double radius,
                                          NeighbourhoodRule rule);
 

@@ -171,7 +171,8 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   std::vector<float> x_buf, sampled, logps;
   std::vector<int> column_of_id;  // agent id -> column among this step's alive agents
   std::vector<sim::AgentAction> actions;
-  std::vector<const sim::AgentStep*> acted;
+  std::vector<const sim::AgentStep*> acted, neighbour_candidates;
+  std::vector<float> r_n;
   for (int t = 0; t < config_.env_steps_per_batch; ++t) {
     const sim::StepResult& last = scene_->last();
     // Batched policy forward over the alive agents.
@@ -214,8 +215,8 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
     double global = 0.0;
     for (const auto* a : acted) global += a->reward;
     if (!acted.empty()) global /= static_cast<double>(acted.size());
-    const std::vector<float> r_n =
-        neighbourhood_rewards(r, config_.neighbourhood_radius, neighbourhood_rule_);
+    neighbourhood_rewards(r, config_.neighbourhood_radius, neighbourhood_rule_, r_n,
+                          neighbour_candidates);
     for (size_t k = 0; k < acted.size(); ++k) {
       const sim::AgentStep* a = acted[k];
       Pending& p = pending_.at(a->id);
@@ -284,50 +285,77 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
   }
 }
 
+void concat_batches(std::span<const Batch* const> parts, Batch& out) {
+  out = Batch{};
+  if (parts.empty()) return;
+  const Batch& first = *parts.front();
+  int n = 0, boots = 0;
+  for (const Batch* b : parts) {
+    if (b->obs_dim != first.obs_dim || b->critic_dim != first.critic_dim)
+      throw std::invalid_argument("concat_batches: batches of different observation sizes");
+    n += b->size();
+    boots += static_cast<int>(b->bootstrap_obs.cols());
+  }
+  const bool critic = first.critic_obs.size() > 0;
+  out.obs_dim = first.obs_dim;
+  out.critic_dim = first.critic_dim;
+  out.obs.resize(first.obs_dim, n);
+  out.actions.resize(2, n);
+  out.logp.resize(n);
+  for (auto& r : out.rewards) r.resize(n);
+  out.lcf.resize(n);
+  out.position.resize(2, n);
+  out.bootstrap_obs.resize(first.obs_dim, boots);
+  if (critic) {
+    out.critic_obs.resize(first.critic_dim, n);
+    out.bootstrap_critic_obs.resize(first.critic_dim, boots);
+  }
+  out.step_of.reserve(n);
+  out.agent_of.reserve(n);
+  // Each part once into its place: no regrowing of the whole batch per part.
+  int n0 = 0, b0 = 0;
+  for (const Batch* b : parts) {
+    const int k = b->size(), kb = static_cast<int>(b->bootstrap_obs.cols());
+    if (k > 0) {
+      out.obs.middleCols(n0, k) = b->obs;
+      out.actions.middleCols(n0, k) = b->actions;
+      out.logp.segment(n0, k) = b->logp;
+      for (int s = 0; s < 3; ++s) out.rewards[s].segment(n0, k) = b->rewards[s];
+      out.lcf.segment(n0, k) = b->lcf;
+      out.position.middleCols(n0, k) = b->position;
+      if (critic) out.critic_obs.middleCols(n0, k) = b->critic_obs;
+    }
+    if (kb > 0) {
+      out.bootstrap_obs.middleCols(b0, kb) = b->bootstrap_obs;
+      if (critic) out.bootstrap_critic_obs.middleCols(b0, kb) = b->bootstrap_critic_obs;
+    }
+    out.step_of.insert(out.step_of.end(), b->step_of.begin(), b->step_of.end());
+    out.agent_of.insert(out.agent_of.end(), b->agent_of.begin(), b->agent_of.end());
+    for (Segment seg : b->segments) {
+      seg.start += n0;
+      if (seg.bootstrap >= 0) seg.bootstrap += b0;
+      out.segments.push_back(seg);
+    }
+    out.env_steps += b->env_steps;
+    EpisodeMetrics& m = out.metrics;
+    m.agents_ended += b->metrics.agents_ended;
+    for (int t = 0; t < 5; ++t) m.by_termination[t] += b->metrics.by_termination[t];
+    m.reward_sum += b->metrics.reward_sum;
+    m.episodes += b->metrics.episodes;
+    n0 += k;
+    b0 += kb;
+  }
+}
+
 void append_batch(Batch& dst, const Batch& src) {
   if (dst.size() == 0 && dst.segments.empty()) {
     dst = src;
     return;
   }
-  if (dst.obs_dim != src.obs_dim || dst.critic_dim != src.critic_dim)
-    throw std::invalid_argument("append_batch: batches of different observation sizes");
-  const int n0 = dst.size(), b0 = static_cast<int>(dst.bootstrap_obs.cols());
-  auto cat = [](Mat<float>& a, const Mat<float>& b) {
-    if (b.cols() == 0) return;
-    Mat<float> out(b.rows(), a.cols() + b.cols());
-    if (a.cols() > 0) out.leftCols(a.cols()) = a;
-    out.rightCols(b.cols()) = b;
-    a.swap(out);
-  };
-  auto catv = [](Vec<float>& a, const Vec<float>& b) {
-    Vec<float> out(a.size() + b.size());
-    out << a, b;
-    a.swap(out);
-  };
-  cat(dst.obs, src.obs);
-  cat(dst.actions, src.actions);
-  catv(dst.logp, src.logp);
-  for (int s = 0; s < 3; ++s) catv(dst.rewards[s], src.rewards[s]);
-  catv(dst.lcf, src.lcf);
-  cat(dst.bootstrap_obs, src.bootstrap_obs);
-  if (dst.critic_obs.size() > 0 || src.critic_obs.size() > 0) {
-    cat(dst.critic_obs, src.critic_obs);
-    cat(dst.bootstrap_critic_obs, src.bootstrap_critic_obs);
-  }
-  cat(dst.position, src.position);
-  dst.step_of.insert(dst.step_of.end(), src.step_of.begin(), src.step_of.end());
-  dst.agent_of.insert(dst.agent_of.end(), src.agent_of.begin(), src.agent_of.end());
-  for (Segment s : src.segments) {
-    s.start += n0;
-    if (s.bootstrap >= 0) s.bootstrap += b0;
-    dst.segments.push_back(s);
-  }
-  dst.env_steps += src.env_steps;
-  EpisodeMetrics& m = dst.metrics;
-  m.agents_ended += src.metrics.agents_ended;
-  for (int k = 0; k < 5; ++k) m.by_termination[k] += src.metrics.by_termination[k];
-  m.reward_sum += src.metrics.reward_sum;
-  m.episodes += src.metrics.episodes;
+  const Batch* parts[] = {&dst, &src};
+  Batch out;
+  concat_batches(parts, out);
+  dst = std::move(out);
 }
 
 }  // namespace copo::learner

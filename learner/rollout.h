@@ -5,6 +5,7 @@
 // latest observation). Also computes the neighbourhood and global rewards of each step. The
 // actor process will reuse this code.
 #include <memory>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -60,7 +61,10 @@ struct Batch {
   int size() const { return static_cast<int>(obs.cols()); }
 };
 
-// Appends src to dst (segments and bootstrap indices re-based, metrics and env steps added).
+// `parts` one after another in `out` (segments and bootstrap indices re-based, metrics and env
+// steps added), each copied once.
+void concat_batches(std::span<const Batch* const> parts, Batch& out);
+// Appends src to dst (the same, for two).
 void append_batch(Batch& dst, const Batch& src);
 
 class RolloutCollector {

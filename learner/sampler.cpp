@@ -33,11 +33,17 @@ void Sampler::collect_batch(const nn::Mlp<float>& policy, const LcfDistribution&
     collect_fragment(policy, lcf, out);
     return;
   }
-  out = Batch{};
-  while (out.env_steps < want) {
-    collect_fragment(policy, lcf, fragment_);
-    append_batch(out, fragment_);
+  // The fragments first, then one concatenation (buffers kept across batches).
+  long steps = 0;
+  size_t count = 0;
+  while (steps < want) {
+    if (fragments_.size() <= count) fragments_.emplace_back();
+    collect_fragment(policy, lcf, fragments_[count]);
+    steps += fragments_[count++].env_steps;
   }
+  std::vector<const Batch*> parts;
+  for (size_t k = 0; k < count; ++k) parts.push_back(&fragments_[k]);
+  concat_batches(parts, out);
 }
 
 void Sampler::set_num_agents(int n) {

@@ -55,7 +55,7 @@ class Sampler {
   std::vector<std::unique_ptr<RolloutCollector>> envs_;
   int fragment_length_;
   int next_ = 0;
-  Batch fragment_;
+  std::vector<Batch> fragments_;  // collect_batch()'s fragments
 };
 
 }  // namespace copo::learner

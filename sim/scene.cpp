@@ -32,7 +32,8 @@ Scene::Scene(const SceneConfig& config)
       spec_(scene_spec(config_.scene)),
       network_(spec_.network),
       lidar_(config_.lidar_rays, config_.lidar_range),
-      rng_(config_.seed) {
+      rng_(config_.seed),
+      respawn_one_random_(config_.respawn_rule == "one_random") {
   obs_dim_ = spec_.observation.dim(config_.lidar_rays);
   if (spec_.observation.side_rays > 0)
     side_detector_ = std::make_unique<LineDetector>(*network_, true);
@@ -418,10 +419,11 @@ void Scene::compute_reward_and_termination(AgentState& a) {
       here.success_s >= 0 ? here.success_s : here.lanes[std::max(a.lane, 0)].length() - 5.0;
   if (at_destination && a.coord.s >= success_s) {
     t = Termination::kSuccess;
-  } else if (a.road < 0 || left_toll_early || touches_continuous_line(a)) {
+  } else if (const bool off_road = a.road < 0 || touches_continuous_line(a);
+             off_road || left_toll_early) {
     t = Termination::kOutOfRoad;
     // MetaDrive's Tollgate ends an agent that left the booth block early without a penalty.
-    penalised = !(config_.tollgate_metadrive_rules && a.road >= 0 && !touches_continuous_line(a));
+    penalised = off_road || !config_.tollgate_metadrive_rules;
   } else if (a.crashed) {
     t = Termination::kCrash;
     penalised = !config_.tollgate_metadrive_rules || a.hit_vehicle;  // a booth: no penalty
@@ -475,50 +477,47 @@ bool Scene::slot_free(const SpawnSlot& slot) const {
   return true;
 }
 
+bool Scene::spawnable(const SpawnSlot& slot) const {
+  if (slot.index != 0 || !slot_free(slot)) return false;
+  // A space that an entrance agent is heading for is not spawned into.
+  const int space = network_->road(slot.road).parking_space;
+  return space < 0 || space_taken_by_[space] < 0;
+}
+
+void Scene::adopt_respawned(int road) {
+  ++respawns_by_road_[road];
+  if (config_.tollgate_metadrive_rules) {
+    agents_.back().shares_toll_counter = true;
+    shared_toll_steps_ = 0;
+  }
+  if (!agents_.back().rule_based)
+    result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
+}
+
 void Scene::respawn() {
   // The population is capped at num_agents vehicles in the world (alive plus obstacles), as
   // the reference simulator's fixed vehicle pool does: a new agent needs a free vehicle and a
   // free upstream slot.
   int in_world = 0;
   for (const AgentState& a : agents_) in_world += a.phase != AgentPhase::kGone;
-  if (config_.respawn_rule == "one_random") {
+  if (respawn_one_random_) {
     if (in_world >= config_.num_agents) return;
-    std::vector<const SpawnSlot*> free;
-    for (const SpawnSlot& slot : network_->spawn_slots()) {
-      if (slot.index != 0 || !slot_free(slot)) continue;
-      const int space = network_->road(slot.road).parking_space;
-      if (space >= 0 && space_taken_by_[space] >= 0) continue;
-      free.push_back(&slot);
-    }
-    if (free.empty()) return;
-    const SpawnSlot& slot = *free[rng_.uniform_int(free.size())];
-    if (!spawn(slot.road, slot.lane, slot.s, 0.0, 0.0, 0.0, -1)) return;
-    ++respawns_by_road_[slot.road];
-    if (config_.tollgate_metadrive_rules) {
-      agents_.back().shares_toll_counter = true;
-      shared_toll_steps_ = 0;
-    }
-    if (!agents_.back().rule_based)
-      result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
+    free_slots_.clear();
+    for (const SpawnSlot& slot : network_->spawn_slots())
+      if (spawnable(slot)) free_slots_.push_back(&slot);
+    if (free_slots_.empty()) return;
+    const SpawnSlot& slot = *free_slots_[rng_.uniform_int(free_slots_.size())];
+    if (spawn(slot.road, slot.lane, slot.s, 0.0, 0.0, 0.0, -1)) adopt_respawned(slot.road);
     return;
   }
   for (const SpawnSlot& slot : network_->spawn_slots()) {
     if (in_world >= config_.num_agents) return;
-    if (slot.index != 0 || !slot_free(slot)) continue;
-    // A space that an entrance agent is heading for is not spawned into.
-    const int space = network_->road(slot.road).parking_space;
-    if (space >= 0 && space_taken_by_[space] >= 0) continue;
+    if (!spawnable(slot)) continue;
     const double ds = rng_.uniform(-1.0, 1.0);
     const double dl = rng_.uniform(-0.25, 0.25);
     if (!spawn(slot.road, slot.lane, slot.s + ds, dl, 0.0, 0.0, -1)) continue;
     ++in_world;
-    ++respawns_by_road_[slot.road];
-    if (config_.tollgate_metadrive_rules) {
-      agents_.back().shares_toll_counter = true;
-      shared_toll_steps_ = 0;
-    }
-    if (!agents_.back().rule_based)
-      result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
+    adopt_respawned(slot.road);
   }
 }
 

@@ -143,6 +143,11 @@ class Scene {
   void compute_reward_and_termination(AgentState& a);
   void respawn();
   bool slot_free(const SpawnSlot& slot) const;
+  // A respawn may use the slot: the upstream one of its lane, free, and not a parking space
+  // that an entering agent is heading for.
+  bool spawnable(const SpawnSlot& slot) const;
+  // Bookkeeping of the agent respawn() just placed on `road` (agents_.back()).
+  void adopt_respawned(int road);
   void build_obstacles();
   // `self_obstacle`: the agent's own index in obstacles_ (skipped by its lidar), or -1.
   void write_observation(const AgentState& a, float* out, int self_obstacle) const;
@@ -157,10 +162,12 @@ class Scene {
   std::unique_ptr<PhysicsWorld> physics_;
   Lidar lidar_;
   Rng rng_;
+  bool respawn_one_random_;  // respawn_rule "one_random", parsed once
   int obs_dim_ = 0;
   int episode_step_ = 0;
   AgentId next_id_ = 0;
   std::vector<int> respawns_by_road_;
+  std::vector<const SpawnSlot*> free_slots_;  // respawn()'s buffer (no allocation per step)
   int shared_toll_steps_ = 0;  // tollgate_metadrive_rules: the respawned agents' shared counter
   std::vector<AgentState> agents_;  // in spawn order; alive and obstacle agents
   std::vector<int> id_to_index_;    // agent id -> index in agents_, -1 when gone
