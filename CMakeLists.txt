@@ -46,7 +46,8 @@ add_subdirectory(common)
 # Protobuf schemas (experiment configs, checkpoints). Generated here, at the top level, so that
 # the generated headers sit at build/common/proto/*.pb.h as their import paths say.
 find_package(Protobuf 3.21 REQUIRED)
-add_library(copo_proto STATIC common/proto/experiment.proto common/proto/checkpoint.proto)
+add_library(copo_proto STATIC common/proto/experiment.proto common/proto/checkpoint.proto
+            common/proto/policy_export.proto)
 target_link_libraries(copo_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(copo_proto PUBLIC ${PROJECT_BINARY_DIR})
 protobuf_generate(TARGET copo_proto IMPORT_DIRS ${PROJECT_SOURCE_DIR} PROTOC_OUT_DIR ${PROJECT_BINARY_DIR})

@@ -8,6 +8,8 @@
 # (final checkpoint; mean of the last three; the authors' best of the top-5 snapshots by training
 # reward plus the final, which the published figures used: copo_eval --run-dir). Writes PNG, CSV
 # and OUT/README.md, which gathers them.
+# A run directory's final file is its checkpoint.bin or its export policy.bin (copo_export), its
+# snapshots snapshots/checkpoint_N.bin or policy_N.bin: results in git keep the exports.
 # Usage: deploy/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,12 +21,12 @@ while [ $# -gt 0 ]; do
     --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
     --episodes) EPISODES="${2:?--episodes needs a number}"; shift 2 ;;
     --fractions) FRACTIONS="${2:?--fractions needs a list}"; shift 2 ;;
-    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "report.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [ -d "$RUNS" ] || { echo "report.sh: no run directory $RUNS" >&2; exit 2; }
-for t in copo_eval copo_plot; do
+for t in copo_eval copo_plot copo_export; do
   [ -x "$BUILD/learner/$t" ] || bash "$ROOT/deploy/build.sh"
 done
 mkdir -p "$OUT"
@@ -53,20 +55,54 @@ rm -f "$EVAL"
 kept() {  # kept NAME KEY
   [ -f "$1.csv" ] && [ -f "$1.key" ] && [ "$(cat "$1.key")" = "$2" ]
 }
+# A run's final file: its checkpoint, or else its policy export (what results in git keep).
+final_file() {
+  if [ -f "$1/checkpoint.bin" ]; then echo "$1/checkpoint.bin"; else echo "$1/policy.bin"; fi
+}
+# A run's snapshots, one file per env-step count: the checkpoint where both forms are kept.
+snapshot_files() {
+  local f steps
+  for f in "$1"/snapshots/checkpoint_*.bin "$1"/snapshots/policy_*.bin; do
+    [ -f "$f" ] || continue
+    steps="${f##*_}"
+    case "$f" in */policy_*) [ -f "$1/snapshots/checkpoint_$steps" ] && continue ;; esac
+    echo "${steps%.bin} $f"
+  done | sort -n | cut -d' ' -f2-
+}
+# What a policy file's evaluation depends on: the cksum of its export (a checkpoint is exported
+# to a temporary file first; exports are deterministic), so that a result keeps its cached
+# evaluation when its checkpoint is replaced by the export.
+policy_id() {
+  local f="$1" tmp id
+  case "$(basename "$f")" in
+    policy*.bin) cksum < "$f" ;;
+    *) tmp="$(mktemp -d)"
+       "$BUILD/learner/copo_export" --checkpoint "$f" --out "$tmp/$(basename "$f")" > /dev/null
+       id="$(cksum < "$tmp/$(basename "$f")")"; rm -rf "$tmp"; echo "$id" ;;
+  esac
+}
+# The env steps and policy_id of every snapshot of run $1.
+snapshots_key() {
+  local f name
+  for f in $(snapshot_files "$1"); do
+    name="$(basename "$f")"; name="${name#*_}"
+    printf '%s:%s ' "${name%.bin}" "$(policy_id "$f")"
+  done
+}
 # Test success of each snapshot of run $1 (no rule-based vehicles), as OUT/test_curves/RUN.csv
 # with the columns copo_plot reads (env_steps first).
 test_curve() {
   local d="$1" tmp name key
-  compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
+  [ -n "$(snapshot_files "$d")" ] || return 0
   mkdir -p "$OUT/test_curves"
   name="$OUT/test_curves/$(basename "$d")"
-  key="episodes $EPISODES $(cd "$d/snapshots" && for f in checkpoint_*.bin; do printf '%s:%s ' "$f" "$(cksum < "$f")"; done)"
+  key="episodes $EPISODES $(snapshots_key "$d")"
   if kept "$name" "$key"; then
     echo "report: $(basename "$d"): test curve of an earlier report kept (same snapshots)" >&2
     return 0
   fi
   tmp="$(mktemp -d)/evaluation.csv"  # a new file: copo_eval writes the header only then
-  for snap in "$d"/snapshots/checkpoint_*.bin; do
+  for snap in $(snapshot_files "$d"); do
     "$BUILD/learner/copo_eval" --checkpoint "$snap" --episodes "$EPISODES" --idm-fractions 0 --csv "$tmp" > /dev/null
   done
   awk -F, 'NR == 1 { print "env_steps,success_rate,success_std,failures_per_episode"; next }
@@ -80,20 +116,20 @@ final_evaluation() {
   local d="$1" label="$2" picture="$3" name key tmp extra=()
   mkdir -p "$OUT/evaluations"
   name="$OUT/evaluations/$(basename "$d")"
-  key="episodes $EPISODES fractions $FRACTIONS label $label picture ${picture:+$(basename "$picture")} checkpoint $(cksum < "$d/checkpoint.bin")"
+  key="episodes $EPISODES fractions $FRACTIONS label $label picture ${picture:+$(basename "$picture")} policy $(policy_id "$(final_file "$d")")"
   if kept "$name" "$key" && { [ -z "$picture" ] || [ -s "$picture" ]; }; then
     echo "report: $(basename "$d"): evaluation of an earlier report kept (same checkpoint)" >&2
   else
     [ -n "$picture" ] && extra=(--trajectory "$picture" --at 300 --width 1200)
     tmp="$(mktemp -d)/evaluation.csv"  # a new file: copo_eval writes the header only then
-    "$BUILD/learner/copo_eval" --checkpoint "$d/checkpoint.bin" --episodes "$EPISODES" \
+    "$BUILD/learner/copo_eval" --checkpoint "$(final_file "$d")" --episodes "$EPISODES" \
       --idm-fractions "$FRACTIONS" --label "$label" --csv "$tmp" "${extra[@]}"
     mv "$tmp" "$name.csv" && rmdir "$(dirname "$tmp")"
     echo "$key" > "$name.key"
   fi
   # The checkpoint column names where it is now (a kept row may come from another run directory).
   [ -f "$EVAL" ] || head -n 1 "$name.csv" > "$EVAL"
-  awk -F, -v OFS=, -v path="$d/checkpoint.bin" 'NR > 1 { $NF = path; print }' "$name.csv" >> "$EVAL"
+  awk -F, -v OFS=, -v path="$(final_file "$d")" 'NR > 1 { $NF = path; print }' "$name.csv" >> "$EVAL"
 }
 # The three test protocols of run $1 (label $2), for runs with snapshots, appended to $PROTO; kept
 # in OUT/protocols/ like the evaluations.
@@ -101,10 +137,10 @@ PROTO="$OUT/protocols.csv"
 rm -f "$PROTO"
 protocol_evaluation() {
   local d="$1" label="$2" name key tmp
-  compgen -G "$d/snapshots/checkpoint_*.bin" > /dev/null || return 0
+  [ -n "$(snapshot_files "$d")" ] || return 0
   mkdir -p "$OUT/protocols"
   name="$OUT/protocols/$(basename "$d")"
-  key="episodes $EPISODES label $label final $(cksum < "$d/checkpoint.bin") progress $(cksum < "$d/progress.csv") $(cd "$d/snapshots" && for f in checkpoint_*.bin; do printf '%s:%s ' "$f" "$(cksum < "$f")"; done)"
+  key="episodes $EPISODES label $label final $(policy_id "$(final_file "$d")") progress $(cksum < "$d/progress.csv") $(snapshots_key "$d")"
   if kept "$name" "$key"; then
     echo "report: $(basename "$d"): test protocols of an earlier report kept" >&2
   else
@@ -137,7 +173,7 @@ for scene in $scenes; do
     done
     [ ${#tested[@]} -gt 0 ] && test_curves+=("$(label "$key")=$(IFS=,; echo "${tested[*]}")")
     for d in "${dirs[@]}"; do
-      [ -f "$d/checkpoint.bin" ] || continue
+      [ -f "$d/checkpoint.bin" ] || [ -f "$d/policy.bin" ] || continue
       picture=""
       [ "$d" = "$first" ] && picture="$OUT/${scene}_${key}_trajectory.png"
       final_evaluation "$d" "$(label "$key")" "$picture"
@@ -190,7 +226,7 @@ done
     echo "Mean ± std over seeds of: (a) the final checkpoint; (b) the mean of the last three checkpoints;"
     echo "(c) the authors' selection, which the published figures used: the top 5 snapshots by training"
     echo "episode reward (mean of the 10 iterations up to each) plus the final, each evaluated with the"
-    echo "final LCF, the best reported. $EPISODES episodes per checkpoint. Rows: \\`$(basename "$PROTO")\\`."
+    echo "final LCF, the best reported. $EPISODES episodes per checkpoint. Rows: \`$(basename "$PROTO")\`."
     echo
     echo "| scene | algorithm | seeds | (a) final | (b) last 3 | (c) authors' best | failures / episode (a) |"
     echo "|---|---|---|---|---|---|---|"

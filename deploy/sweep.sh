@@ -5,16 +5,19 @@
 # each its own --shard K/N (run i goes to machine i mod N).
 # Usage: deploy/sweep.sh [--scenes "intersection roundabout"] [--algos "copo ipo"]
 #          [--seeds "0 1 2"] [--steps N] [--out runs/sweep] [--shard K/N] [--distributed]
-#          [--snapshot-every N]
+#          [--snapshot-every N] [--collect DEST]
 #   --snapshot-every  keep a copy of each run's checkpoint every N env steps (default 100000;
 #                  0: none) in RUN_DIR/snapshots/, which deploy/report.sh evaluates
+#   --collect     when a run finishes, leave what git keeps of it in DEST/RUN (deploy/collect_run.sh:
+#                  progress.csv, policy export, test evaluations under the three protocols)
 #   --distributed  train each run with deploy/train.sh (learner + 2 actors) instead of copo_train
 # Set COPO_BUILD_DIR to use another build (e.g. one configured with -DCOPO_NATIVE=ON).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$ROOT/deploy/csv.sh"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENES="intersection roundabout" ALGOS="copo ipo" SEEDS="0" STEPS="" OUT="$ROOT/runs/sweep"
-SHARD="0/1" DISTRIBUTED=0 SNAPSHOT=100000
+SHARD="0/1" DISTRIBUTED=0 SNAPSHOT=100000 COLLECT=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenes) SCENES="${2:?--scenes needs a list}"; shift 2 ;;
@@ -24,8 +27,9 @@ while [ $# -gt 0 ]; do
     --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
     --shard) SHARD="${2:?--shard needs K/N}"; shift 2 ;;
     --distributed) DISTRIBUTED=1; shift ;;
+    --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
     --snapshot-every) SNAPSHOT="${2:?--snapshot-every needs a number}"; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "sweep.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -46,7 +50,12 @@ for scene in $SCENES; do
       i=$((i + 1))
       [ $((i % N)) -eq "$K" ] || continue
       dir="$OUT/${scene}_${algo}_s${seed}"
-      if [ -f "$dir/done" ]; then echo "sweep: $dir finished, skipped" >&2; continue; fi
+      if [ -f "$dir/done" ]; then
+        echo "sweep: $dir finished, skipped" >&2
+        # A run that finished before its collection (a stop in between) is collected now.
+        [ -z "$COLLECT" ] || [ -f "$COLLECT/$(basename "$dir")/protocols.csv" ] || bash "$ROOT/deploy/collect_run.sh" "$dir" "$COLLECT"
+        continue
+      fi
       mkdir -p "$dir"
       echo "sweep: $dir" >&2
       if [ "$DISTRIBUTED" -eq 1 ]; then
@@ -64,9 +73,10 @@ for scene in $SCENES; do
         fi
       fi
       # Finished only when the budget was reached (a signal leaves the run resumable).
-      last=$(tail -1 "$dir/progress.csv" | cut -d, -f2)
+      last=$(csv_last "$dir/progress.csv" env_steps)
       budget="${STEPS:-$(sed -n 's/^max_env_steps: *\([0-9]*\).*/\1/p' "$cfg" | head -1)}"
       if [ -n "$budget" ] && [ "${last:-0}" -ge "$budget" ]; then date -u +%FT%TZ > "$dir/done"; else exit 130; fi
+      [ -z "$COLLECT" ] || bash "$ROOT/deploy/collect_run.sh" "$dir" "$COLLECT"
     done
   done
 done

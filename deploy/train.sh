@@ -16,7 +16,8 @@
 #   --snapshot-every  keep a copy of the checkpoint every N env steps in RUN_DIR/snapshots/
 #   --learner-threads threads of the learner's matrix products (default: the cores not taken by
 #                the actors, at least 1; a synchronous run reproduces for the same count)
-#   --set        scene override (num_agents=20, ...) or top-level config field (seed=3, ...)
+#   --set        a config field: scene (num_agents=20, lidar_range=30, reward.success_reward=5)
+#                or top-level (seed=3, lr=1e-4); keys as in common/proto/experiment.proto
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
@@ -42,7 +43,7 @@ while [ $# -gt 0 ]; do
     --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
     --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
     --secure) need "$@"; SECURE=(--secure "$2"); shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -52,7 +53,7 @@ for v in "--actors:$ACTORS" "--fragment-length:$FRAGMENT" "--domain:$DOMAIN" "--
   case "${v#*:}" in ''|*[!0-9]*) echo "train.sh: ${v%%:*} needs a whole number, got '${v#*:}'" >&2; exit 2 ;; esac
 done
 [ "$ACTORS" -ge 1 ] || { echo "train.sh: --actors must be at least 1" >&2; exit 2; }
-[ -x "$BUILD/learner/copo_learner" ] && [ -x "$BUILD/actor/copo_actor" ] || bash "$ROOT/deploy/build.sh"
+[ -x "$BUILD/learner/copo_learner" ] && [ -x "$BUILD/actor/copo_actor" ] && [ -x "$BUILD/learner/copo_train" ] || bash "$ROOT/deploy/build.sh"
 if [ ${#SECURE[@]} -gt 0 ] && [ ! -e "${SECURE[1]}" ]; then
   bash "$ROOT/deploy/security/make_certs.sh" "${SECURE[1]}" >&2
 fi
@@ -75,23 +76,13 @@ else
   RUN_DIR="${RUN_DIR:-$ROOT/runs/$RUN_ID}"
   mkdir -p "$RUN_DIR"
   echo "$RUN_ID" > "$RUN_DIR/run_id"
-  # The run's config (with the overrides) is kept in the run directory: learner and actors read
-  # the same file (they compare its digest), and --resume reads it again.
-  python3 - "$CONFIG" "$RUN_DIR/config.pbtxt" "${EXTRA[@]}" <<'PY'
-import re, sys
-src, dst, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
-text = open(src).read()
-scene_keys = {"num_agents", "horizon", "max_agent_steps", "delay_done", "idm_fraction", "respawn", "respawn_rule", "tollgate_metadrive_rules"}
-for kv in sets:
-    if "=" not in kv:
-        sys.exit("train.sh: --set needs key=value, got '%s'" % kv)
-    k, v = kv.split("=", 1)
-    if k in scene_keys:
-        text = re.sub(r"scene \{([^}]*)\}", lambda m: "scene {" + re.sub(r"\s*" + k + r":\s*[^\s}]+", "", m.group(1)) + " " + k + ": " + v + " }", text)
-    else:
-        text = re.sub(r"(?m)^\s*" + re.escape(k) + r":.*$", "", text) + "\n" + k + ": " + v + "\n"
-open(dst, "w").write(text)
-PY
+  # The run's config (the file with every --set, checked against the schema by copo_train) is
+  # kept in the run directory: learner and actors read the same file (they compare its digest),
+  # and --resume reads it again.
+  SETS=()
+  for kv in "${EXTRA[@]}"; do SETS+=(--set "$kv"); done
+  "$BUILD/learner/copo_train" --config "$CONFIG" "${SETS[@]}" --write-config "$RUN_DIR/config.pbtxt" \
+    || { echo "train.sh: the config $CONFIG with the given --set does not check (above)" >&2; exit 2; }
   CONFIG="$RUN_DIR/config.pbtxt"
 fi
 LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG" "${SECURE[@]}")

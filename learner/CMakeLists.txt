@@ -1,28 +1,40 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
-add_library(copo_learner_core STATIC train_config.cpp experiment_config.cpp checkpoint.cpp rollout.cpp sampler.cpp neighbourhood_reward.cpp copo_trainer.cpp network_backend.cpp progress_log.cpp evaluation.cpp progress_curves.cpp eval_protocols.cpp)
+# The learner: CoPO / IPO updates, checkpoints and exports, the run directory's outputs
+# (actor/CMakeLists.txt has what it shares with the actors).
+add_library(copo_learner_core STATIC copo_trainer.cpp network_backend.cpp checkpoint.cpp
+                                     policy_export.cpp progress_log.cpp
+                                     eval_protocols.cpp run_output.cpp local_trainer.cpp)
 target_include_directories(copo_learner_core PUBLIC ${PROJECT_SOURCE_DIR})
-# OpenMP lets Eigen run the GEMMs on several threads (Eigen::setNbThreads).
 find_package(OpenMP REQUIRED)
-target_link_libraries(copo_learner_core PUBLIC copo_common copo_sim copo_proto Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(copo_learner_core PUBLIC copo_rl copo_curves Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# Conversions to and from the DDS wire types.
-add_library(copo_wire STATIC wire_format.cpp fragment_gate.cpp)
-target_link_libraries(copo_wire PUBLIC copo_learner_core copo_idl)
+add_library(copo_gate STATIC fragment_gate.cpp batch_assembler.cpp)
+target_link_libraries(copo_gate PUBLIC copo_wire)
 
-# Heartbeats and peer liveness of a distributed run.
-add_library(copo_heartbeat STATIC heartbeat.cpp)
-target_link_libraries(copo_heartbeat PUBLIC copo_wire copo_dds)
+# The learner runtime (learner/learner_runtime.h).
+add_library(copo_learner_runtime STATIC learner_runtime.cpp)
+target_link_libraries(copo_learner_runtime PUBLIC copo_learner_core copo_gate copo_heartbeat)
 
 add_executable(copo_train copo_train_main.cpp)
 target_link_libraries(copo_train PRIVATE copo_learner_core CLI11::CLI11)
 
 add_executable(copo_learner copo_learner_main.cpp)
-target_link_libraries(copo_learner PRIVATE copo_heartbeat CLI11::CLI11)
+target_link_libraries(copo_learner PRIVATE copo_learner_runtime CLI11::CLI11)
 
 # Evaluation of trained populations (success, crash, ... per episode; mixed with IDM vehicles).
-add_executable(copo_eval copo_eval_main.cpp)
-target_link_libraries(copo_eval PRIVATE copo_learner_core copo_render_lib CLI11::CLI11)
+add_library(copo_population_eval STATIC population_eval.cpp)
+target_link_libraries(copo_population_eval PUBLIC copo_learner_core copo_render_lib)
 
-# Learning curves (PNG) from progress.csv files.
+add_executable(copo_eval copo_eval_main.cpp)
+target_link_libraries(copo_eval PRIVATE copo_population_eval CLI11::CLI11)
+
+add_executable(copo_export copo_export_main.cpp)
+target_link_libraries(copo_export PRIVATE copo_learner_core CLI11::CLI11)
+
+# Learning curves from progress.csv files (no simulator), and their charts (PNG).
+add_library(copo_curves STATIC progress_curves.cpp)
+target_include_directories(copo_curves PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(copo_chart STATIC curve_chart.cpp)
+target_link_libraries(copo_chart PUBLIC copo_curves PRIVATE PkgConfig::CAIRO)
 add_executable(copo_plot copo_plot_main.cpp)
-target_link_libraries(copo_plot PRIVATE copo_learner_core PkgConfig::CAIRO CLI11::CLI11)
+target_link_libraries(copo_plot PRIVATE copo_chart CLI11::CLI11)

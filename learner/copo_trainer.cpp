@@ -6,10 +6,10 @@
 #include <numeric>
 #include <tuple>
 
+#include "actor/experiment_config.h"
 #include "common/logging.h"
 #include "common/nn/vector_kernels.h"
 #include "learner/checkpoint.h"
-#include "learner/experiment_config.h"
 #include "learner/gae.h"
 #include "learner/lcf_update.h"
 #include "learner/ppo_losses.h"
@@ -97,8 +97,8 @@ void lcf_objective_gradient(const LcfDistribution& lcf, const Vec<float>& adv_i,
 
 CopoTrainer::CopoTrainer(const TrainConfig& config)
     : config_(config),
-      sampler_(std::make_unique<Sampler>(config)),
-      policy_({sampler_->obs_dim(), config.hidden, config.hidden, 4}),
+      inputs_(network_inputs(config)),
+      policy_({inputs_.obs_dim, config.hidden, config.hidden, 4}),
       old_policy_(policy_.sizes()),
       lcf_adam_(2, {config.lcf_lr, 0.9, 0.999, 1e-8}),
       kl_coef_(config.kl_coef),
@@ -107,7 +107,7 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
   Rng init(config.seed);
   policy_.init_normc(init, 1.0, 0.01);
   for (int s = 0; s < 3; ++s) {
-    values_.emplace_back(std::vector<int>{sampler_->critic_dim(), config.hidden, config.hidden, 1});
+    values_.emplace_back(std::vector<int>{inputs_.critic_dim, config.hidden, config.hidden, 1});
     values_.back().init_normc(init, 1.0, 0.01);
   }
   adams_.emplace_back(policy_.num_params(), nn::Adam<float>::Options{config.lr});
@@ -130,18 +130,6 @@ void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> b
     backend_->values_forward(boot_in, 3, boot);
   else
     for (int s = 0; s < 3; ++s) boot[s].resize(0);
-}
-
-IterationStats CopoTrainer::train_iteration() {
-  const auto t0 = Clock::now();
-  if (config_.algorithm == Algorithm::kCl)
-    sampler_->set_num_agents(
-        curriculum_agents(config_.scene.num_agents, env_steps_, config_.max_env_steps));
-  sampler_->collect_batch(policy_, lcf_, batch_);
-  const auto t1 = Clock::now();
-  IterationStats st = train_on(batch_);
-  st.sample_seconds = std::chrono::duration<double>(t1 - t0).count();
-  return st;
 }
 
 IterationStats CopoTrainer::train_on(const Batch& b) {
@@ -483,7 +471,9 @@ Rng::State load_rng(const proto::RngState& in) {
 
 }  // namespace
 
-proto::Checkpoint CopoTrainer::checkpoint() const {
+proto::Checkpoint CopoTrainer::checkpoint() const { return checkpoint_with({}); }
+
+proto::Checkpoint CopoTrainer::checkpoint_with(const std::vector<SceneSamplingState>& envs) const {
   proto::Checkpoint c;
   c.set_format_version(kCheckpointFormat);
   *c.mutable_config() = to_proto(config_);
@@ -506,7 +496,7 @@ proto::Checkpoint CopoTrainer::checkpoint() const {
   c.set_agent_steps(agent_steps_);
   c.set_policy_version(iteration_);
   save_rng(rng_.state(), c.mutable_trainer_rng());
-  const std::vector<Sampler::EnvState> envs = sampler_->state();
+  if (envs.empty()) return c;
   save_rng(envs[0].rng, c.mutable_sampler_rng());
   c.set_next_episode_seed(envs[0].next_episode_seed);
   for (size_t k = 1; k < envs.size(); ++k) {
@@ -517,6 +507,30 @@ proto::Checkpoint CopoTrainer::checkpoint() const {
 }
 
 void CopoTrainer::restore(const proto::Checkpoint& c) {
+  check_restorable(c);
+  const Rng::State trainer_rng = load_rng(c.trainer_rng());
+  sampling_state(c);  // checks the random states' sizes
+  for (int k = 0; k < 4; ++k) {
+    nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
+    const proto::Network& n = c.networks(k);
+    std::copy(n.params().begin(), n.params().end(), net.params().begin());
+    adams_[k].restore(n.adam().steps(),
+                      {n.adam().first_moment().begin(), n.adam().first_moment().end()},
+                      {n.adam().second_moment().begin(), n.adam().second_moment().end()});
+  }
+  lcf_.p = c.lcf_p();
+  lcf_.q = c.lcf_q();
+  lcf_adam_.restore(c.lcf_adam().steps(),
+                    {c.lcf_adam().first_moment().begin(), c.lcf_adam().first_moment().end()},
+                    {c.lcf_adam().second_moment().begin(), c.lcf_adam().second_moment().end()});
+  kl_coef_ = c.kl_coef();
+  iteration_ = c.iteration();
+  env_steps_ = c.env_steps();
+  agent_steps_ = c.agent_steps();
+  rng_.set_state(trainer_rng);
+}
+
+void CopoTrainer::check_restorable(const proto::Checkpoint& c) const {
   const TrainConfig saved = from_saved_proto(c.config());
   if (saved.scene.scene != config_.scene.scene)
     throw CheckpointError("checkpoint is for scene '" + saved.scene.scene +
@@ -553,34 +567,18 @@ void CopoTrainer::restore(const proto::Checkpoint& c) {
   }
   if (c.lcf_adam().first_moment_size() != 2 || c.lcf_adam().second_moment_size() != 2)
     throw CheckpointError("checkpoint LCF optimiser state has the wrong size");
-  if (c.more_sampler_rngs_size() != c.more_next_episode_seeds_size() ||
-      c.more_sampler_rngs_size() + 1 != sampler_->num_envs())
-    throw CheckpointError("checkpoint has the sampling state of " +
-                          std::to_string(c.more_sampler_rngs_size() + 1) +
-                          " scenes, this run has " + std::to_string(sampler_->num_envs()));
-  const Rng::State trainer_rng = load_rng(c.trainer_rng());
-  std::vector<Sampler::EnvState> envs{{load_rng(c.sampler_rng()), c.next_episode_seed()}};
+}
+
+std::vector<SceneSamplingState> CopoTrainer::sampling_state(const proto::Checkpoint& c) {
+  if (c.more_sampler_rngs_size() != c.more_next_episode_seeds_size())
+    throw CheckpointError(
+        "checkpoint: the scenes' random states and episode seeds differ in number");
+  std::vector<SceneSamplingState> envs;
+  if (!c.has_sampler_rng()) return envs;
+  envs.push_back({load_rng(c.sampler_rng()), c.next_episode_seed()});
   for (int k = 0; k < c.more_sampler_rngs_size(); ++k)
     envs.push_back({load_rng(c.more_sampler_rngs(k)), c.more_next_episode_seeds(k)});
-  for (int k = 0; k < 4; ++k) {
-    nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
-    const proto::Network& n = c.networks(k);
-    std::copy(n.params().begin(), n.params().end(), net.params().begin());
-    adams_[k].restore(n.adam().steps(),
-                      {n.adam().first_moment().begin(), n.adam().first_moment().end()},
-                      {n.adam().second_moment().begin(), n.adam().second_moment().end()});
-  }
-  lcf_.p = c.lcf_p();
-  lcf_.q = c.lcf_q();
-  lcf_adam_.restore(c.lcf_adam().steps(),
-                    {c.lcf_adam().first_moment().begin(), c.lcf_adam().first_moment().end()},
-                    {c.lcf_adam().second_moment().begin(), c.lcf_adam().second_moment().end()});
-  kl_coef_ = c.kl_coef();
-  iteration_ = c.iteration();
-  env_steps_ = c.env_steps();
-  agent_steps_ = c.agent_steps();
-  rng_.set_state(trainer_rng);
-  sampler_->restore(envs);
+  return envs;
 }
 
 }  // namespace copo::learner

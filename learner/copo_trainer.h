@@ -1,19 +1,19 @@
 #pragma once
 // One learner: the shared policy, the individual / neighbourhood / global value networks, one
 // Adam per network (equivalent to one Adam over all, Adam being element-wise), the LCF
-// distribution with its own Adam, and the adaptive KL coefficient. train_iteration() samples a
-// batch with the Sampler and runs the PPO (IPO) or CoPO update on it.
+// distribution with its own Adam, and the adaptive KL coefficient. It updates on batches sampled
+// elsewhere (train_on) and builds no scene: the network sizes come from the config
+// (network_inputs). learner/local_trainer.h adds a sampler for single-process training.
 #include <memory>
 #include <vector>
 
+#include "actor/rollout.h"
+#include "actor/train_config.h"
 #include "common/nn/adam.h"
 #include "common/nn/mlp.h"
 #include "common/proto/checkpoint.pb.h"
-#include "learner/lcf.h"
+#include "common/rl/lcf.h"
 #include "learner/network_backend.h"
-#include "learner/rollout.h"
-#include "learner/sampler.h"
-#include "learner/train_config.h"
 
 namespace copo::learner {
 
@@ -67,7 +67,7 @@ inline double adapt_kl_coef(double coef, double mean_kl, double target) {
 class CopoTrainer {
  public:
   explicit CopoTrainer(const TrainConfig& config);
-  IterationStats train_iteration();
+  virtual ~CopoTrainer() = default;
 
   // Runs the update on a given batch (tests); returns the stats of the update.
   IterationStats update(const Batch& batch);
@@ -84,16 +84,22 @@ class CopoTrainer {
   double kl_coef() const { return kl_coef_; }
   long env_steps() const { return env_steps_; }
   long iteration() const { return iteration_; }
-  Sampler& sampler() { return *sampler_; }
-  // The first scene's collector (tests sample from it directly).
-  RolloutCollector& collector() { return sampler_->env(0); }
+  const NetworkInputs& inputs() const { return inputs_; }
 
-  // Everything needed to resume. The running episode is not saved: a resumed run starts the
-  // next episode (with the next seed).
-  proto::Checkpoint checkpoint() const;
+  // Everything needed to resume (a LocalTrainer adds its sampling state). The running episode
+  // is not saved: a resumed run starts the next episode (with the next seed).
+  virtual proto::Checkpoint checkpoint() const;
   // Throws CheckpointError when the checkpoint does not fit this trainer (scene, algorithm,
   // network shapes) — nothing is changed then.
-  void restore(const proto::Checkpoint& ckpt);
+  virtual void restore(const proto::Checkpoint& ckpt);
+
+ protected:
+  // The checkpoint with `sampling` as its sampling state; the state a checkpoint holds (empty
+  // when it has none).
+  proto::Checkpoint checkpoint_with(const std::vector<SceneSamplingState>& sampling) const;
+  static std::vector<SceneSamplingState> sampling_state(const proto::Checkpoint& ckpt);
+  // Every check of restore(), changing nothing; throws CheckpointError.
+  void check_restorable(const proto::Checkpoint& ckpt) const;
 
  private:
   void predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]);
@@ -113,7 +119,7 @@ class CopoTrainer {
                                            const Vec<float>* weights);
 
   TrainConfig config_;
-  std::unique_ptr<Sampler> sampler_;
+  NetworkInputs inputs_;
   nn::Mlp<float> policy_;
   nn::Mlp<float> old_policy_;  // the policy at the start of an update (the LCF step's theta_old)
   std::vector<nn::Mlp<float>> values_;
@@ -124,7 +130,6 @@ class CopoTrainer {
   Rng rng_;
   std::unique_ptr<NetworkBackend> backend_;
   long env_steps_ = 0, agent_steps_ = 0, iteration_ = 0;
-  Batch batch_;
 };
 
 }  // namespace copo::learner

@@ -6,24 +6,34 @@
 
 namespace copo::learner {
 
+std::string run_final_file(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  for (const char* name : {"/checkpoint.bin", "/policy.bin"})
+    if (fs::exists(run_dir + name)) return run_dir + name;
+  throw std::runtime_error(run_dir +
+                           ": neither checkpoint.bin nor policy.bin (not a run directory?)");
+}
+
 std::vector<RunCheckpoint> list_run_checkpoints(const std::string& run_dir, long final_env_steps) {
   namespace fs = std::filesystem;
-  const std::string final_path = run_dir + "/checkpoint.bin";
-  if (!fs::exists(final_path))
-    throw std::runtime_error(run_dir + ": no checkpoint.bin (not a run directory?)");
-  std::vector<RunCheckpoint> out{{final_path, final_env_steps, true}};
+  std::vector<RunCheckpoint> out{{run_final_file(run_dir), final_env_steps, true}};
   const fs::path snaps = fs::path(run_dir) / "snapshots";
-  if (fs::is_directory(snaps)) {
-    for (const auto& e : fs::directory_iterator(snaps)) {
-      const std::string name = e.path().filename().string();
-      long steps = -1;
-      char tail = 0;
-      if (std::sscanf(name.c_str(), "checkpoint_%ld.bi%c", &steps, &tail) != 2 || tail != 'n' ||
-          steps < 0)
-        continue;
-      if (steps == final_env_steps) continue;
-      out.push_back({e.path().string(), steps, false});
-    }
+  std::vector<std::string> names;
+  if (fs::is_directory(snaps))
+    for (const auto& e : fs::directory_iterator(snaps)) names.push_back(e.path().filename());
+  // Checkpoints before exports, so that a snapshot kept in both forms is taken once.
+  std::sort(names.begin(), names.end());
+  for (const std::string& name : names) {
+    long steps = -1;
+    char tail = 0;
+    if ((std::sscanf(name.c_str(), "checkpoint_%ld.bi%c", &steps, &tail) != 2 &&
+         std::sscanf(name.c_str(), "policy_%ld.bi%c", &steps, &tail) != 2) ||
+        tail != 'n' || steps < 0)
+      continue;
+    const bool seen = std::any_of(out.begin(), out.end(),
+                                  [&](const RunCheckpoint& c) { return c.env_steps == steps; });
+    if (steps == final_env_steps || seen) continue;
+    out.push_back({(snaps / name).string(), steps, false});
   }
   std::sort(out.begin(), out.end(), [](const RunCheckpoint& a, const RunCheckpoint& b) {
     return a.env_steps < b.env_steps;

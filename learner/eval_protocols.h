@@ -19,9 +19,12 @@ struct RunCheckpoint {
   bool is_final = false;
 };
 
-// RUN_DIR/checkpoint.bin (`final_env_steps` env steps) and RUN_DIR/snapshots/checkpoint_*.bin,
-// ordered by env steps; a snapshot at the final's env steps is the final. Throws
-// std::runtime_error naming the directory when it has no final checkpoint.
+// RUN_DIR/checkpoint.bin, or else its export RUN_DIR/policy.bin; throws std::runtime_error
+// naming the directory when it has neither.
+std::string run_final_file(const std::string& run_dir);
+
+// The final file (`final_env_steps` env steps) and RUN_DIR/snapshots/checkpoint_*.bin or their
+// exports policy_*.bin, ordered by env steps; a snapshot at the final's env steps is the final.
 std::vector<RunCheckpoint> list_run_checkpoints(const std::string& run_dir, long final_env_steps);
 
 // The last `n` (fewer when the run has fewer).

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "learner/wire_format.h"
+#include "actor/wire_format.h"
 
 namespace copo::learner {
 

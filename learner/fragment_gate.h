@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "actor/rollout.h"
 #include "idl/copo.h"
-#include "learner/rollout.h"
 
 namespace copo::learner {
 

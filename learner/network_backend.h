@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "actor/train_config.h"
 #include "common/nn/dnnl_gemm.h"
 #include "common/nn/mlp.h"
-#include "learner/gaussian_policy.h"
-#include "learner/train_config.h"
+#include "common/rl/gaussian_policy.h"
 
 namespace copo::learner {
 

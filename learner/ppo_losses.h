@@ -4,7 +4,7 @@
 //   policy:  mean[-min(rho A, clip(rho, 1-eps, 1+eps) A)] + beta mean KL(pi_old || pi),
 //            rho = exp(log pi(a|o) - log pi_behaviour(a|o));
 //   value:   mean[max((V - R)^2, (V_old + clip(V - V_old, +-c) - R)^2)].
-#include "learner/gaussian_policy.h"
+#include "common/rl/gaussian_policy.h"
 
 namespace copo::learner {
 

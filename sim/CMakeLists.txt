@@ -11,6 +11,7 @@ add_library(copo_sim STATIC
   line_detector.cpp
   scene_catalog.cpp
   scene_config.cpp
+  scene_section.cpp
   physics_world.cpp
   lidar.cpp
   scene.cpp
@@ -19,6 +20,6 @@ add_library(copo_sim STATIC
   idm_driver.cpp
 )
 target_include_directories(copo_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(copo_sim PUBLIC copo_common PRIVATE PkgConfig::BULLET)
+target_link_libraries(copo_sim PUBLIC copo_common copo_config PRIVATE PkgConfig::BULLET)
 
 add_subdirectory(render)

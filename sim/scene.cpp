@@ -1,6 +1,7 @@
 #include "sim/scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -27,6 +28,12 @@ const char* termination_name(Termination t) {
   return "unknown";
 }
 
+namespace {
+std::atomic<long> scenes_constructed{0};
+}  // namespace
+
+long Scene::constructed() { return scenes_constructed.load(); }
+
 Scene::Scene(const SceneConfig& config)
     : config_(resolve_scene_config(config)),
       spec_(scene_spec(config_.scene)),
@@ -34,6 +41,7 @@ Scene::Scene(const SceneConfig& config)
       lidar_(config_.lidar_rays, config_.lidar_range),
       rng_(config_.seed),
       respawn_one_random_(config_.respawn_rule == "one_random") {
+  scenes_constructed.fetch_add(1);
   obs_dim_ = spec_.observation.dim(config_.lidar_rays);
   if (spec_.observation.side_rays > 0)
     side_detector_ = std::make_unique<LineDetector>(*network_, true);

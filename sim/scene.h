@@ -85,6 +85,8 @@ class Scene {
  public:
   // Resolves and validates the config (throws ConfigError naming the field).
   explicit Scene(const SceneConfig& config);
+  // Scenes constructed in this process so far (a learner must build none: tests check it).
+  static long constructed();
   ~Scene();
 
   const StepResult& reset(uint64_t seed);

@@ -2,7 +2,7 @@
 
 #include <mutex>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 
 namespace copo::sim {
 

@@ -2,11 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <functional>
-#include <map>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
+#include "common/config/proto_fields.h"
 #include "sim/scene_catalog.h"
+#include "sim/scene_section.h"
 
 namespace copo::sim {
 namespace {
@@ -70,47 +70,20 @@ SceneConfig resolve_scene_config(const SceneConfig& in) {
 
 void apply_scene_override(SceneConfig& c, const std::string& key_value) {
   const auto eq = key_value.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("scene", "override '" + key_value + "' is not of the form key=value");
   const std::string key = key_value.substr(0, eq);
-  const std::string val = key_value.substr(eq + 1);
-  auto as_int = [&](int& f) { f = parse_number<int>(key, val); };
-  auto as_double = [&](double& f) { f = parse_number<double>(key, val); };
-  const std::map<std::string, std::function<void()>> setters = {
-      {"scene", [&] { c.scene = val; }},
-      {"num_agents", [&] { as_int(c.num_agents); }},
-      {"horizon", [&] { as_int(c.horizon); }},
-      {"max_agent_steps", [&] { as_int(c.max_agent_steps); }},
-      {"delay_done", [&] { as_int(c.delay_done); }},
-      {"lidar_range", [&] { as_double(c.lidar_range); }},
-      {"lidar_rays", [&] { as_int(c.lidar_rays); }},
-      {"substeps", [&] { as_int(c.substeps); }},
-      {"physics_dt", [&] { as_double(c.physics_dt); }},
-      {"respawn",
-       [&] {
-         if (val != "true" && val != "false")
-           throw ConfigError("scene.respawn", "expected true or false, got '" + val + "'");
-         c.respawn = val == "true";
-       }},
-      {"respawn_rule", [&] { c.respawn_rule = val; }},
-      {"tollgate_metadrive_rules",
-       [&] {
-         if (val != "true" && val != "false")
-           throw ConfigError("scene.tollgate_metadrive_rules",
-                             "expected true or false, got '" + val + "'");
-         c.tollgate_metadrive_rules = val == "true";
-       }},
-      {"seed", [&] { c.seed = parse_number<uint64_t>(key, val); }},
-      {"idm_fraction", [&] { as_double(c.idm_fraction); }},
-      {"reward.progress_weight", [&] { as_double(c.reward.progress_weight); }},
-      {"reward.speed_weight", [&] { as_double(c.reward.speed_weight); }},
-      {"reward.success_reward", [&] { as_double(c.reward.success_reward); }},
-      {"reward.crash_penalty", [&] { as_double(c.reward.crash_penalty); }},
-      {"reward.out_of_road_penalty", [&] { as_double(c.reward.out_of_road_penalty); }},
-  };
-  auto it = setters.find(key);
-  if (it == setters.end()) throw ConfigError("scene." + key, "unknown configuration field");
-  it->second();
+  // The scene's seed is the one setting outside the schema (experiments derive it per scene).
+  if (eq != std::string::npos && key == "seed") {
+    c.seed = parse_number<uint64_t>(key, key_value.substr(eq + 1));
+    return;
+  }
+  proto::SceneSection section = to_section(c);
+  try {
+    set_field(section, key == "scene" ? "name" + key_value.substr(eq) : key_value);
+  } catch (const ConfigError& e) {
+    // Scene tools name the section's fields as the experiment does: "scene.lidar_range".
+    throw ConfigError("scene." + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+  }
+  apply_section(section, c);
 }
 
 }  // namespace copo::sim

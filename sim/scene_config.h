@@ -47,8 +47,10 @@ struct SceneSpec;
 // naming the field ("scene.num_agents", "scene.horizon", ...).
 SceneConfig resolve_scene_config(const SceneConfig& config);
 
-// Applies one "key=value" override (keys as the field names above, reward ones prefixed
-// "reward."). Throws ConfigError for an unknown key or an unparsable value.
+// Applies one "key=value" setting, parsed against the config schema's scene section
+// (sim/scene_section.h): keys are its field names ("lidar_range", "reward.success_reward"),
+// "scene" for the scene's name and "seed". Throws ConfigError naming the field for an unknown
+// key (listing the settable ones) or an unparsable value.
 void apply_scene_override(SceneConfig& config, const std::string& key_value);
 
 }  // namespace copo::sim

@@ -32,6 +32,8 @@ add_executable(copo_learner_tests
   eval_protocols_test.cpp
   sampler_test.cpp
   send_credit_test.cpp
+  config_schema_test.cpp
+  policy_export_test.cpp
 )
 target_compile_definitions(copo_learner_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(copo_learner_tests PRIVATE copo_learner_core GTest::gtest_main)
@@ -42,12 +44,12 @@ add_subdirectory(bench)
 add_test(NAME tools_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_smoke_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(tools_smoke PROPERTIES TIMEOUT 120)
 
-add_executable(copo_wire_tests wire_format_test.cpp)
-target_link_libraries(copo_wire_tests PRIVATE copo_wire GTest::gtest_main)
+add_executable(copo_wire_tests wire_format_test.cpp batch_assembler_test.cpp)
+target_link_libraries(copo_wire_tests PRIVATE copo_wire copo_gate copo_learner_core GTest::gtest_main)
 gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(copo_dds_tests dds_loopback_test.cpp)
-target_link_libraries(copo_dds_tests PRIVATE copo_heartbeat GTest::gtest_main)
+target_link_libraries(copo_dds_tests PRIVATE copo_heartbeat copo_wire copo_learner_core GTest::gtest_main)
 target_compile_definitions(copo_dds_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # DDS tests run one at a time: concurrent participants on one machine compete for the same
 # shared-memory ports and CPU, and a loaded machine made them flaky.
@@ -61,7 +63,7 @@ add_test(NAME learning COMMAND copo_learning_tests)
 set_tests_properties(learning PROPERTIES LABELS long TIMEOUT 1800)
 
 # Distributed runs: separate learner and actor processes on private DDS domains, one at a time.
-foreach(t train_loopback sync_reproduce train_script fault)
+foreach(t train_loopback sync_reproduce train_script config_cli fault)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(${t} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
@@ -76,7 +78,7 @@ set_tests_properties(sweep_report PROPERTIES TIMEOUT 600)
 
 # A hostile peer for tests/hostile_test.sh: malformed and forged fragments.
 add_executable(copo_inject copo_inject.cpp)
-target_link_libraries(copo_inject PRIVATE copo_heartbeat CLI11::CLI11)
+target_link_libraries(copo_inject PRIVATE copo_heartbeat copo_wire CLI11::CLI11)
 add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # DDS Security: deploy/security/make_certs.sh, a secured run, intruders with no / foreign / actor
@@ -95,7 +97,7 @@ set_tests_properties(churn_short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # otherwise a small driver replays the committed corpus through them (tests fuzz_corpus_*).
 foreach(t fragment config checkpoint)
   add_executable(copo_fuzz_${t} fuzz/fuzz_${t}.cpp)
-  target_link_libraries(copo_fuzz_${t} PRIVATE copo_wire)
+  target_link_libraries(copo_fuzz_${t} PRIVATE copo_wire copo_gate copo_learner_core)
   if(COPO_FUZZ)
     target_link_options(copo_fuzz_${t} PRIVATE -fsanitize=fuzzer)
   else()
@@ -104,4 +106,4 @@ foreach(t fragment config checkpoint)
   endif()
 endforeach()
 add_executable(copo_fuzz_seeds fuzz/make_seeds.cpp)
-target_link_libraries(copo_fuzz_seeds PRIVATE copo_wire)
+target_link_libraries(copo_fuzz_seeds PRIVATE copo_wire copo_learner_core)

@@ -4,7 +4,7 @@
 #include <map>
 #include <set>
 
-#include "learner/copo_trainer.h"
+#include "learner/local_trainer.h"
 
 namespace copo::learner {
 namespace {
@@ -36,7 +36,7 @@ TrainConfig small(Algorithm algo) {
 // agents within 10 m at the same env step], recomputed here from the batch itself.
 TEST(Mfpo, NeighbourFeaturesAreAlignedByStep) {
   const TrainConfig c = small(Algorithm::kMfpo);
-  CopoTrainer trainer(c);
+  LocalTrainer trainer(c);
   Batch b;
   trainer.collector().collect(trainer.policy(), trainer.lcf(), b);
   const int d = b.obs_dim;
@@ -77,7 +77,7 @@ TEST(Mfpo, NeighbourFeaturesAreAlignedByStep) {
 
 // CCPPO: [own obs, then (obs, action) of the 4 nearest agents within 40 m, nearest first].
 TEST(Ccppo, NearestNeighboursConcatenated) {
-  CopoTrainer trainer(small(Algorithm::kCcppo));
+  LocalTrainer trainer(small(Algorithm::kCcppo));
   Batch b;
   trainer.collector().collect(trainer.policy(), trainer.lcf(), b);
   const int d = b.obs_dim;
@@ -105,7 +105,7 @@ TEST(Ccppo, NearestNeighboursConcatenated) {
 TEST(Cl, TrainerShrinksThePopulationEarlyOn) {
   TrainConfig c = small(Algorithm::kCl);
   c.max_env_steps = 800;
-  CopoTrainer trainer(c);
+  LocalTrainer trainer(c);
   trainer.train_iteration();  // stage 1: 25 % of 24 agents
   Batch b;
   trainer.collector().collect(trainer.policy(), trainer.lcf(), b);

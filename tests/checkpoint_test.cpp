@@ -6,7 +6,7 @@
 #include <fstream>
 #include <vector>
 
-#include "learner/copo_trainer.h"
+#include "learner/local_trainer.h"
 #include "learner/snapshots.h"
 
 namespace copo::learner {
@@ -31,18 +31,18 @@ std::string temp_path(const std::string& name) {
 }
 
 TEST(Checkpoint, RoundTripIsBitExactAndTrainingContinuesIdentically) {
-  CopoTrainer a(tiny());
+  LocalTrainer a(tiny());
   a.train_iteration();
   a.train_iteration();
   const std::string path = temp_path("roundtrip");
   write_checkpoint_file(path, a.checkpoint());
-  CopoTrainer b(tiny());
+  LocalTrainer b(tiny());
   b.restore(read_checkpoint_file(path));
   EXPECT_EQ(b.checkpoint().SerializeAsString(), a.checkpoint().SerializeAsString());
   EXPECT_EQ(b.iteration(), 2);
   EXPECT_EQ(b.env_steps(), 120);
   // Both resume the same way: the next iteration starts a new episode with the same seed.
-  CopoTrainer c(tiny());
+  LocalTrainer c(tiny());
   c.restore(read_checkpoint_file(path));
   b.train_iteration();
   c.train_iteration();
@@ -51,7 +51,7 @@ TEST(Checkpoint, RoundTripIsBitExactAndTrainingContinuesIdentically) {
 }
 
 TEST(Checkpoint, CorruptFilesAreRejectedWithAReason) {
-  CopoTrainer a(tiny());
+  LocalTrainer a(tiny());
   a.train_iteration();
   const std::string path = temp_path("corrupt");
   write_checkpoint_file(path, a.checkpoint());
@@ -84,20 +84,20 @@ TEST(Checkpoint, CorruptFilesAreRejectedWithAReason) {
 }
 
 TEST(Checkpoint, MismatchedCheckpointIsRefusedWithoutChangingTheTrainer) {
-  CopoTrainer other(tiny("roundabout"));
+  LocalTrainer other(tiny("roundabout"));
   other.train_iteration();
-  CopoTrainer t(tiny());
+  LocalTrainer t(tiny());
   const std::string before = t.checkpoint().SerializeAsString();
   EXPECT_THROW(t.restore(other.checkpoint()), CheckpointError);
   TrainConfig wide = tiny();
   wide.hidden = 32;
-  CopoTrainer w(wide);
+  LocalTrainer w(wide);
   EXPECT_THROW(t.restore(w.checkpoint()), CheckpointError);
   EXPECT_EQ(t.checkpoint().SerializeAsString(), before);
 }
 
 TEST(Checkpoint, WriteIsAtomic) {
-  CopoTrainer a(tiny());
+  LocalTrainer a(tiny());
   const std::string path = temp_path("atomic");
   write_checkpoint_file(path, a.checkpoint());
   // A directory in the way of the rename: the old file stays intact and no temp file remains.
@@ -130,7 +130,7 @@ TEST(Snapshots, DueOncePerCrossedMultipleAndNamesSortByEnvSteps) {
 }
 
 TEST(Snapshots, WrittenWhenDueAndReadableAsCheckpoints) {
-  CopoTrainer t(tiny());  // 60 env steps per batch
+  LocalTrainer t(tiny());  // 60 env steps per batch
   const std::string dir = temp_path("snapshots_run");
   std::filesystem::remove_all(dir);
   const SnapshotSchedule every{100};
@@ -142,7 +142,7 @@ TEST(Snapshots, WrittenWhenDueAndReadableAsCheckpoints) {
   }
   ASSERT_EQ(written, (std::vector<long>{120, 240}));
   for (long steps : written) {
-    CopoTrainer u(tiny());
+    LocalTrainer u(tiny());
     u.restore(read_checkpoint_file(snapshot_path(dir, steps)));
     EXPECT_EQ(u.env_steps(), steps);
   }

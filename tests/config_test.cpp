@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 #include "common/logging.h"
 #include "sim/scene.h"
 

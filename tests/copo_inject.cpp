@@ -14,14 +14,14 @@
 #include <map>
 #include <thread>
 
+#include "actor/experiment_config.h"
+#include "actor/heartbeat.h"
+#include "actor/rollout.h"
+#include "actor/wire_format.h"
 #include "common/dds/dds_flags.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
 #include "idl/copoPubSubTypes.h"
-#include "learner/experiment_config.h"
-#include "learner/heartbeat.h"
-#include "learner/rollout.h"
-#include "learner/wire_format.h"
 
 int main(int argc, char** argv) {
   using namespace std::chrono_literals;

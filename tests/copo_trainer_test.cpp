@@ -1,5 +1,3 @@
-#include "learner/copo_trainer.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +5,7 @@
 
 #include "learner/gae.h"
 #include "learner/gemm_threads.h"
+#include "learner/local_trainer.h"
 #include "learner/progress_log.h"
 
 namespace copo::learner {
@@ -128,10 +127,32 @@ TrainConfig small_copo_config() {
 
 // A short CoPO run on a small Intersection: batches are well formed, every transition is in
 // exactly one segment, the LCF feature is the last observation value, and the update runs.
+// The distributed learner trains on batches from elsewhere: its trainer builds no scene (the
+// network sizes come from the config), for every algorithm, through updates and checkpoints.
+TEST(CopoTrainer, BuildsNoScene) {
+  for (Algorithm a :
+       {Algorithm::kCopo, Algorithm::kIpo, Algorithm::kMfpo, Algorithm::kCcppo, Algorithm::kCl}) {
+    TrainConfig c = small_copo_config();
+    c.algorithm = a;
+    Sampler sampler(c);  // the actors' side
+    Batch b;
+    sampler.collect_batch(CopoTrainer(c).policy(), LcfDistribution{}, b);
+    const long before = sim::Scene::constructed();
+    CopoTrainer t(c);
+    EXPECT_EQ(t.inputs().obs_dim, sampler.obs_dim()) << algorithm_name(a);
+    EXPECT_EQ(t.inputs().critic_dim, sampler.critic_dim()) << algorithm_name(a);
+    t.train_on(b);
+    CopoTrainer u(c);
+    u.restore(t.checkpoint());
+    EXPECT_EQ(sim::Scene::constructed(), before) << algorithm_name(a);
+    EXPECT_FALSE(t.checkpoint().has_sampler_rng());
+  }
+}
+
 TEST(CopoTrainer, BatchesAreWellFormedAndTheUpdateRuns) {
   TrainConfig c = small_copo_config();
   c.lcf_init_degrees = 20.0;
-  CopoTrainer trainer(c);
+  LocalTrainer trainer(c);
   for (int it = 0; it < 3; ++it) {
     const IterationStats s = trainer.train_iteration();
     Batch b;
@@ -201,12 +222,12 @@ TEST(LcfMetaGradient, PerMinibatchScaleIsTheMinibatchesOwn) {
     c.minibatch = minibatch;
     c.lcf_epochs = 2;
     c.lcf_lr = 1e-2;
-    CopoTrainer t(c);
+    LocalTrainer t(c);
     *s = t.update(b).lcf_s;
     return std::pair{t.lcf().p, t.lcf().q};
   };
   TrainConfig probe = small_copo_config();
-  const int obs_dim = CopoTrainer(probe).collector().obs_dim();
+  const int obs_dim = LocalTrainer(probe).collector().obs_dim();
   double s1, s2;
   const Batch random = lcf_test_batch(obs_dim, 96, false);
   // (The minibatch holds the batch in shuffled order: the same sums, in another order.)
@@ -381,7 +402,7 @@ TEST(LcfMetaGradient, PerSampleMatchesFiniteDifferenceWhereSamplesDiffer) {
 TEST(CopoTrainer, PerSampleLcfGradientUpdatesTheLcf) {
   TrainConfig c = small_copo_config();
   c.lcf_gradient = "per_sample";
-  CopoTrainer trainer(c);
+  LocalTrainer trainer(c);
   const double p0 = trainer.lcf().p, q0 = trainer.lcf().q;
   for (int it = 0; it < 3; ++it) {
     const IterationStats s = trainer.train_iteration();
@@ -404,7 +425,7 @@ TEST(CopoTrainer, SameSeedAndThreadCountGiveBitIdenticalPolicies) {
   const int threads = Eigen::nbThreads();
   auto digest_after_two_iterations = [&](int gemm_threads) {
     use_gemm_threads(gemm_threads);
-    CopoTrainer trainer(c);
+    LocalTrainer trainer(c);
     trainer.train_iteration();
     trainer.train_iteration();
     return parameter_digest(trainer.policy());

@@ -3,7 +3,7 @@
 
 #include <map>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 #include "sim/route_follower.h"
 #include "sim/scene.h"
 #include "test_util.h"

@@ -9,11 +9,11 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <thread>
 
+#include "actor/heartbeat.h"
+#include "actor/wire_format.h"
 #include "common/dds/dds_node.h"
 #include "idl/copoPubSubTypes.h"
-#include "learner/copo_trainer.h"
-#include "learner/heartbeat.h"
-#include "learner/wire_format.h"
+#include "learner/local_trainer.h"
 
 namespace copo {
 namespace {
@@ -58,7 +58,7 @@ learner::Batch real_batch() {
   c.num_envs = 1;  // one scene, the batch's steps consecutive
   c.fragment_length = 0;
   c.hidden = 16;
-  learner::CopoTrainer t(c);
+  learner::LocalTrainer t(c);
   learner::Batch b;
   t.collector().collect(t.policy(), t.lcf(), b);
   return b;

@@ -1,6 +1,9 @@
 # Helpers of the distributed integration tests (sourced). Waiting is by polling a condition
 # with a deadline, never by a fixed sleep.
 
+# Columns of progress.csv by header name (csv_column, csv_last).
+source "$(dirname "${BASH_SOURCE[0]}")/../deploy/csv.sh"
+
 # wait_for SECONDS DESCRIPTION COMMAND...: polls COMMAND every 0.1 s until it succeeds.
 wait_for() {
   local limit="$1" what="$2"

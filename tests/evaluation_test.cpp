@@ -1,12 +1,12 @@
 // Evaluation metrics and the learning-curve arithmetic, against direct computations.
-#include "learner/evaluation.h"
+#include "actor/evaluation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
-#include "learner/copo_trainer.h"
+#include "learner/local_trainer.h"
 #include "learner/progress_curves.h"
 
 namespace copo::learner {
@@ -52,7 +52,7 @@ TrainConfig small(const std::string& scene, Algorithm algo) {
 TEST(Evaluation, EpisodesAccountForEveryEndedAgentAndAreReproducible) {
   for (Algorithm algo : {Algorithm::kCopo, Algorithm::kIpo}) {
     const TrainConfig c = small("intersection", algo);
-    CopoTrainer t(c);
+    LocalTrainer t(c);
     sim::Scene scene(c.scene);
     Rng a(3), b(3);
     int observed = 0;
@@ -75,7 +75,7 @@ TEST(Evaluation, RuleBasedVehiclesAreNotCounted) {
   TrainConfig c = small("roundabout", Algorithm::kIpo);
   c.scene.idm_fraction = 0.5;
   c.scene = sim::resolve_scene_config(c.scene);
-  CopoTrainer t(c);
+  LocalTrainer t(c);
   sim::Scene scene(c.scene);
   Rng rng(1);
   const EpisodeOutcome e = run_episode(scene, c, t.policy(), t.lcf(), 5, rng);

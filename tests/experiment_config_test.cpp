@@ -1,10 +1,10 @@
-#include "learner/experiment_config.h"
+#include "actor/experiment_config.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 
 namespace copo::learner {
 namespace {

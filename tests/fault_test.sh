@@ -49,7 +49,7 @@ wait_for 60 "2 more iterations" rows_at_least "$TMP/run/progress.csv" $((rows + 
 # 2. The learner killed; a torn temporary checkpoint lies next to the last complete one.
 kill -KILL "$LEARNER"
 wait "$LEARNER" 2>/dev/null
-last_iter=$(tail -1 "$TMP/run/progress.csv" | cut -d, -f1)
+last_iter=$(csv_last "$TMP/run/progress.csv" iteration)
 head -c 1000 /dev/urandom > "$TMP/run/checkpoint.bin.tmp"
 wait_for 30 "actors pause" log_has "$TMP/actor0.log" "learner silent, pausing" 1 || fail "actor 0 did not pause"
 start_learner --resume "$TMP/run/checkpoint.bin"
@@ -59,7 +59,7 @@ resumed_at=$(sed -n 's/.*resumed from .* at iteration \([0-9]*\),.*/\1/p' "$TMP/
   || fail "resumed at iteration $resumed_at, the last logged was $last_iter"
 rows=$(($(wc -l < "$TMP/run/progress.csv") - 1))
 wait_for 60 "2 iterations after the resume" rows_at_least "$TMP/run/progress.csv" $((rows + 2)) || fail "no training after resume"
-next=$(sed -n "$((rows + 2))p" "$TMP/run/progress.csv" | cut -d, -f1)
+next=$(csv_column "$TMP/run/progress.csv" iteration | sed -n "$((rows + 1))p")
 [ "$next" -eq $((resumed_at + 1)) ] || fail "the first iteration after the resume is $next, expected $((resumed_at + 1))"
 kill -TERM "$LEARNER" "${ACTOR[0]}" "${ACTOR[1]}"
 for p in "$LEARNER" "${ACTOR[0]}" "${ACTOR[1]}"; do wait "$p" || fail "a process did not exit 0 on SIGTERM"; done

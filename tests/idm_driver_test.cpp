@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 #include "sim/scene.h"
 #include "test_util.h"
 

@@ -2,7 +2,7 @@
 // IPO and CoPO raise the success rate well above a random policy's within a small budget.
 #include <gtest/gtest.h>
 
-#include "learner/copo_trainer.h"
+#include "learner/local_trainer.h"
 
 namespace copo::learner {
 namespace {
@@ -21,7 +21,7 @@ TrainConfig small_intersection(Algorithm algo) {
   return c;
 }
 
-double success_over_last(CopoTrainer& t, int iterations, int last) {
+double success_over_last(LocalTrainer& t, int iterations, int last) {
   long ended = 0, success = 0;
   for (int i = 0; i < iterations; ++i) {
     const IterationStats s = t.train_iteration();
@@ -36,7 +36,7 @@ double success_over_last(CopoTrainer& t, int iterations, int last) {
 class Learning : public ::testing::TestWithParam<Algorithm> {};
 
 TEST_P(Learning, SuccessRisesAboveRandom) {
-  CopoTrainer trainer(small_intersection(GetParam()));
+  LocalTrainer trainer(small_intersection(GetParam()));
   // The untrained policy (near-random actions around 0) almost never arrives.
   const double before = success_over_last(trainer, 1, 1);
   const double after = success_over_last(trainer, 39, 5);

@@ -1,14 +1,14 @@
 // The neighbourhood reward's two rules: hand-made cases, and random steps against a brute-force
 // reference that builds each agent's neighbour set by id.
-#include "learner/neighbourhood_reward.h"
+#include "actor/neighbourhood_reward.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "common/config_error.h"
+#include "actor/experiment_config.h"
+#include "common/config/config_error.h"
 #include "common/random.h"
-#include "learner/experiment_config.h"
 
 namespace copo::learner {
 namespace {

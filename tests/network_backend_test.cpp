@@ -5,10 +5,10 @@
 #include <cmath>
 #include <limits>
 
-#include "common/config_error.h"
+#include "actor/experiment_config.h"
+#include "common/config/config_error.h"
 #include "common/nn/vector_kernels.h"
-#include "learner/copo_trainer.h"
-#include "learner/experiment_config.h"
+#include "learner/local_trainer.h"
 
 namespace copo::learner {
 namespace {
@@ -30,7 +30,7 @@ TrainConfig small_config(const std::string& matmul, const std::string& precision
   return c;
 }
 
-std::vector<float> params_of(CopoTrainer& t) {
+std::vector<float> params_of(LocalTrainer& t) {
   std::vector<float> p(t.policy().params().begin(), t.policy().params().end());
   for (int s = 0; s < 3; ++s)
     p.insert(p.end(), t.value(s).params().begin(), t.value(s).params().end());
@@ -51,7 +51,7 @@ double relative_change_difference(const std::vector<float>& start, const std::ve
 bool avx512() { return nn::cpu_matmul_support().isa.rfind("avx512", 0) == 0; }
 
 TEST(NetworkBackend, OneDnnUpdatesFollowTheEigenReference) {
-  CopoTrainer reference(small_config("eigen", "fp32"));
+  LocalTrainer reference(small_config("eigen", "fp32"));
   const std::vector<float> start = params_of(reference);
   Batch batch;
   reference.collector().collect(reference.policy(), reference.lcf(), batch);
@@ -60,7 +60,7 @@ TEST(NetworkBackend, OneDnnUpdatesFollowTheEigenReference) {
   const std::vector<float> after_ref = params_of(reference);
   EXPECT_EQ(reference.backend_description(), "eigen fp32");
 
-  CopoTrainer fp32(small_config("onednn", "fp32"));
+  LocalTrainer fp32(small_config("onednn", "fp32"));
   EXPECT_EQ(params_of(fp32), start);  // the same initialisation
   const IterationStats f = fp32.update(batch);
   // Float summation order only: the updates agree to a small fraction of their size (Adam turns
@@ -72,7 +72,7 @@ TEST(NetworkBackend, OneDnnUpdatesFollowTheEigenReference) {
   EXPECT_NEAR(fp32.lcf().p, reference.lcf().p, 1e-4);
 
   if (!avx512()) GTEST_SKIP() << "bf16 matmuls need AVX-512 here";
-  CopoTrainer bf16(small_config("onednn", "bf16"));
+  LocalTrainer bf16(small_config("onednn", "bf16"));
   const IterationStats b = bf16.update(batch);
   EXPECT_TRUE(bf16.bf16());
   // bf16 rounds inputs and weights to 8 bits: the same direction, not the same digits.
@@ -86,7 +86,7 @@ TEST(NetworkBackend, OneDnnUpdatesFollowTheEigenReference) {
 TEST(NetworkBackend, RatioStartsAtOne) {
   for (const std::string precision : {"fp32", "bf16"}) {
     if (precision == "bf16" && !avx512()) continue;
-    CopoTrainer t(small_config("onednn", precision));
+    LocalTrainer t(small_config("onednn", precision));
     // A fresh policy's outputs hardly depend on its inputs (output weights of norm 0.01); give
     // them a trained policy's spread, where bf16 rounding shows (measured in a 200 k run: the
     // behaviour ratio's p99 grew from 1e-4 to 3e-2 over the first 70 k env steps).
@@ -109,7 +109,7 @@ TEST(NetworkBackend, RatioStartsAtOne) {
 TEST(NetworkBackend, FarOffBehaviourLogProbabilitiesKeepTheNetworksFinite) {
   for (const std::string precision : {"fp32", "bf16"}) {
     if (precision == "bf16" && !avx512()) continue;
-    CopoTrainer t(small_config("onednn", precision));
+    LocalTrainer t(small_config("onednn", precision));
     Batch batch;
     t.collector().collect(t.policy(), t.lcf(), batch);
     for (int j = 0; j < batch.size(); j += 3) batch.logp(j) = -1e30f;  // pi_behaviour ~ 0

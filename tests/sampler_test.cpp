@@ -1,13 +1,13 @@
-// The sampling layout (learner/sampler.h): batch sizes, cuts at fragment ends, the scenes' turn
+// The sampling layout (actor/sampler.h): batch sizes, cuts at fragment ends, the scenes' turn
 // order, the single-scene layout as before, checkpoints of every scene, and old configs.
-#include "learner/sampler.h"
+#include "actor/sampler.h"
 
 #include <gtest/gtest.h>
 
-#include "common/config_error.h"
+#include "actor/experiment_config.h"
+#include "common/config/config_error.h"
 #include "learner/checkpoint.h"
-#include "learner/copo_trainer.h"
-#include "learner/experiment_config.h"
+#include "learner/local_trainer.h"
 #include "learner/progress_log.h"
 
 namespace copo::learner {
@@ -46,7 +46,7 @@ TEST(SamplingLayout, ABatchIsWholeRoundsOfFragments) {
 
 TEST(SamplingLayout, SegmentsAreCutAtFragmentEndsAndScenesTakeTurns) {
   const TrainConfig c = layout_config(2, 25, 100);
-  CopoTrainer t(c);
+  LocalTrainer t(c);
   Sampler a(c), b(c);
   Batch batch;
   a.collect_batch(t.policy(), t.lcf(), batch);
@@ -81,7 +81,7 @@ TEST(SamplingLayout, SegmentsAreCutAtFragmentEndsAndScenesTakeTurns) {
 
 TEST(SamplingLayout, OneSceneIsTheFirstLayoutBitForBit) {
   const TrainConfig c = layout_config(1, 0, 80);
-  CopoTrainer t(c);
+  LocalTrainer t(c);
   Sampler s(c);
   RolloutCollector direct(c);
   direct.set_steps_per_collect(80);
@@ -98,11 +98,11 @@ TEST(SamplingLayout, OneSceneIsTheFirstLayoutBitForBit) {
 TEST(SamplingLayout, CheckpointsKeepEveryScenesSamplingState) {
   TrainConfig c = layout_config(3, 20, 60);
   c.max_env_steps = 10000;
-  CopoTrainer a(c);
+  LocalTrainer a(c);
   a.train_iteration();
   const proto::Checkpoint ck = a.checkpoint();
   EXPECT_EQ(ck.more_sampler_rngs_size(), 2);
-  CopoTrainer b(c);
+  LocalTrainer b(c);
   b.restore(ck);
   const auto sa = a.sampler().state(), sb = b.sampler().state();
   ASSERT_EQ(sa.size(), 3u);
@@ -111,7 +111,7 @@ TEST(SamplingLayout, CheckpointsKeepEveryScenesSamplingState) {
     EXPECT_EQ(sa[k].next_episode_seed, sb[k].next_episode_seed);
   }
   // Resumed, both go on identically.
-  CopoTrainer a2(c);
+  LocalTrainer a2(c);
   a2.restore(ck);
   EXPECT_EQ(parameter_digest(b.policy()), parameter_digest(a2.policy()));
   b.train_iteration();
@@ -120,7 +120,7 @@ TEST(SamplingLayout, CheckpointsKeepEveryScenesSamplingState) {
   // Another layout (or another rule) refuses the checkpoint, naming the setting.
   TrainConfig other = c;
   other.num_envs = 2;
-  CopoTrainer d(other);
+  LocalTrainer d(other);
   try {
     d.restore(ck);
     FAIL() << "restored a 3-scene checkpoint into a 2-scene run";
@@ -129,7 +129,7 @@ TEST(SamplingLayout, CheckpointsKeepEveryScenesSamplingState) {
   }
   TrainConfig longer = c;
   longer.max_env_steps = 20000;  // a longer budget is a resume, not another run
-  CopoTrainer e(longer);
+  LocalTrainer e(longer);
   EXPECT_NO_THROW(e.restore(ck));
 }
 

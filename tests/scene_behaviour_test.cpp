@@ -1,7 +1,7 @@
 // Targeted behaviour of the scenes: crashes, leaving the road, reaching destinations, steering.
 #include <gtest/gtest.h>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 #include "sim/route_follower.h"
 #include "sim/scene.h"
 #include "test_util.h"

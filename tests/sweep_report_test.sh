@@ -5,6 +5,7 @@
 # snapshots into one README.md.
 set -uo pipefail
 ROOT="$1" BUILD="$2"
+source "$ROOT/deploy/csv.sh"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 export COPO_BUILD_DIR="$BUILD"
@@ -20,7 +21,7 @@ sweep --steps 1600 || fail "second sweep failed"
 rm "$TMP/sweep/parking_lot_ipo_s0/done"
 bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 3200 --out "$TMP/sweep" --snapshot-every 1600 > "$TMP/log" 2>&1 \
   || fail "resumed sweep failed"
-iters=$(tail -n +2 "$TMP/sweep/parking_lot_ipo_s0/progress.csv" | cut -d, -f1 | tr '\n' ' ')
+iters=$(csv_column "$TMP/sweep/parking_lot_ipo_s0/progress.csv" iteration | tr '\n' ' ')
 [ "$iters" = "1 2 " ] || fail "iterations after resume: '$iters'"
 snaps=$(cd "$TMP/sweep/parking_lot_ipo_s0/snapshots" && ls | tr '\n' ' ')
 [ "$snaps" = "checkpoint_000001600.bin checkpoint_000003200.bin " ] || fail "snapshots: '$snaps'"
@@ -38,10 +39,10 @@ done
 grep -q "| CoPO | 50 % |" "$TMP/report/README.md" || fail "no generalisation row in the report"
 grep -q "parking_lot_ipo_s0 | 3200 |" "$TMP/report/README.md" || fail "no run row in the report"
 # Training success over the last 2 % of env steps (the authors' window): here only iteration 2.
-last=$(tail -n 1 "$TMP/sweep/parking_lot_ipo_s0/progress.csv" | cut -d, -f5 | awk '{ printf("%.3f", $1) }')
+last=$(csv_last "$TMP/sweep/parking_lot_ipo_s0/progress.csv" success_rate | awk '{ printf("%.3f", $1) }')
 grep -Eq "parking_lot_ipo_s0 \| 3200 \| [0-9]+h[0-9]{2}m \| [0-9.]+ \| $last \|" "$TMP/report/README.md" \
   || fail "training success of the last 2 % is not iteration 2's $last: $(grep parking_lot_ipo_s0 "$TMP/report/README.md")"
-[ "$(cut -d, -f1 "$TMP/report/test_curves/parking_lot_ipo_s0.csv" | tr '\n' ' ')" = "env_steps 1600 3200 " ] \
+[ "$(csv_column "$TMP/report/test_curves/parking_lot_ipo_s0.csv" env_steps | tr '\n' ' ')" = "1600 3200 " ] \
   || fail "test curve rows: $(cat "$TMP/report/test_curves/parking_lot_ipo_s0.csv")"
 grep -Eq "parking_lot_ipo_s0 \| 3200 \| .* \| [0-9.]+ \(1k, 3k\) \|" "$TMP/report/README.md" \
   || fail "no test success of the last snapshots in the run row"
@@ -93,4 +94,35 @@ bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes
   > "$TMP/log" 2>&1 || fail "third report failed"
 grep -q "test curve of an earlier report kept" "$TMP/log" && fail "test curve kept for another episode count"
 grep -q "evaluation of an earlier report kept" "$TMP/log" && fail "evaluation kept for another episode count"
+# Results in git keep policy exports (copo_export), not checkpoints: run directories holding only
+# exports give the same evaluations, and keep the cached ones (the cache key is the export's).
+cp "$TMP/report/evaluation.csv" "$TMP/evaluation_ckpt"
+for r in parking_lot_copo_s0 parking_lot_ipo_s0; do
+  "$BUILD/learner/copo_export" --run-dir "$TMP/sweep/$r" > /dev/null || fail "copo_export --run-dir $r failed"
+  mkdir -p "$TMP/light/$r/snapshots"
+  cp "$TMP/sweep/$r/progress.csv" "$TMP/sweep/$r/policy.bin" "$TMP/light/$r/"
+  cp "$TMP/sweep/$r/snapshots/"policy_*.bin "$TMP/light/$r/snapshots/"
+done
+bash "$ROOT/deploy/report.sh" --runs "$TMP/light" --out "$TMP/report" --episodes 2 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "report of exports failed"
+for what in "evaluation" "test curve" "test protocols"; do
+  [ "$(grep -c "$what of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "$what not kept for the exports: $(cat "$TMP/log")"
+done
+bash "$ROOT/deploy/report.sh" --runs "$TMP/light" --out "$TMP/fresh" --episodes 2 --fractions 0 \
+  > "$TMP/log" 2>&1 || fail "fresh report of exports failed"
+cmp -s <(cut -d, -f1-15 "$TMP/evaluation_ckpt") <(cut -d, -f1-15 "$TMP/fresh/evaluation.csv") \
+  || fail "exports evaluate differently from their checkpoints: $(diff "$TMP/evaluation_ckpt" "$TMP/fresh/evaluation.csv")"
+cmp -s "$TMP/report/protocols.csv" "$TMP/fresh/protocols.csv" \
+  || fail "protocols differ for exports: $(diff "$TMP/report/protocols.csv" "$TMP/fresh/protocols.csv")"
+# A finished run collected for git: what the report needs, without the checkpoint.
+bash "$ROOT/deploy/collect_run.sh" "$TMP/sweep/parking_lot_ipo_s0" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 \
+  || fail "collect_run.sh failed"
+for f in progress.csv policy.bin protocols.csv evaluation.csv hardware.txt; do
+  [ -s "$TMP/collected/parking_lot_ipo_s0/$f" ] || fail "collected run lacks $f"
+done
+[ ! -e "$TMP/collected/parking_lot_ipo_s0/checkpoint.bin" ] || fail "the checkpoint was collected"
+[ "$(csv_column "$TMP/collected/parking_lot_ipo_s0/protocols.csv" protocol | tr '\n' ' ')" = "final last3 authors " ] \
+  || fail "collected protocols: $(cat "$TMP/collected/parking_lot_ipo_s0/protocols.csv")"
+[ "$(csv_column "$TMP/collected/parking_lot_ipo_s0/evaluation.csv" idm_fraction | tr '\n' ' ')" = "0 0.25 0.5 0.75 " ] \
+  || fail "collected evaluation: $(cat "$TMP/collected/parking_lot_ipo_s0/evaluation.csv")"
 echo "sweep and report test passed"

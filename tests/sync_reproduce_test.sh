@@ -2,7 +2,7 @@
 # Synchronous mode (max_policy_lag 0) is reproducible: one actor sampling the whole batch gives
 # the same policy, bit for bit, as copo_train with the same seed; two actors give the same
 # policy in two runs. The config's sampling layout is 2 scenes x 50-step fragments, 2 rounds per
-# 200-step batch (learner/sampler.h): the actor sends the same fragments in the same turn order.
+# 200-step batch (actor/sampler.h): the actor sends the same fragments in the same turn order.
 set -uo pipefail
 ROOT="$1" BUILD="$2"
 source "$ROOT/tests/dist_test_lib.sh"

@@ -8,6 +8,13 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# The layering the link lines enforce (README "Layout"): the actor links no trainer, loss,
+# optimiser or checkpoint code.
+if command -v nm > /dev/null; then
+  leaked=$(nm -C "$BIN/actor/copo_actor" | grep -E 'CopoTrainer|LocalTrainer|ppo_policy_loss|clipped_value_loss|lcf_meta_scale|NetworkBackend|checkpoint_file|parse_checkpoint|adam_update|Adam<|PolicyExport|FragmentGate|BatchAssembler' | head -3 || true)
+  [ -z "$leaked" ] || fail "copo_actor links learner code: $leaked"
+fi
+
 "$BIN/sim/render/copo_render" --scene intersection --steps 20 --out "$TMP/f.png" --width 400
 [ "$(head -c 8 "$TMP/f.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "not a PNG"
 [ "$(stat -c %s "$TMP/f.png")" -gt 5000 ] || fail "PNG suspiciously small"

@@ -37,4 +37,4 @@ for k in 0 1; do
 done
 grep -q "rejected [1-9]" "$TMP/learner.log" && fail "fragments rejected in a clean run"
 [ "$(shm_count)" -le "$shm_before" ] || { ls -la /dev/shm; fail "Fast DDS files left in /dev/shm"; }
-echo "loopback training test passed: $(tail -1 "$TMP/run/progress.csv" | cut -d, -f1) iterations"
+echo "loopback training test passed: $(csv_last "$TMP/run/progress.csv" iteration) iterations"

@@ -20,9 +20,9 @@ for f in config.pbtxt run_id checkpoint.bin learner.log actor0.log actor1.log; d
 done
 timeout 150 bash "$ROOT/deploy/train.sh" --resume "$TMP/run" --steps 800 --fragment-length 50 --domain "$DOMAIN" \
   > "$TMP/out.log" 2>&1 || fail "train.sh --resume failed"
-iters=$(tail -n +2 "$TMP/run/progress.csv" | cut -d, -f1 | tr '\n' ' ')
+iters=$(csv_column "$TMP/run/progress.csv" iteration | tr '\n' ' ')
 [ "$iters" = "1 2 3 4 " ] || fail "iterations after resume: '$iters', expected 1 2 3 4"
-steps=$(tail -1 "$TMP/run/progress.csv" | cut -d, -f2)
+steps=$(csv_last "$TMP/run/progress.csv" env_steps)
 [ "$steps" -ge 800 ] || fail "env steps after resume: $steps"
 grep -q "resumed from" "$TMP/run/learner.log" || fail "the learner did not resume"
 [ "$(shm_count)" -le "$shm_before" ] || fail "Fast DDS files left in /dev/shm"

@@ -1,13 +1,13 @@
 // Round trips between the learner's batches / networks and the DDS wire types, through the
 // real CDR serialisation, and refusal of malformed samples.
-#include "learner/wire_format.h"
+#include "actor/wire_format.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "idl/copoPubSubTypes.h"
-#include "learner/copo_trainer.h"
+#include "learner/local_trainer.h"
 
 namespace copo::learner {
 namespace {
@@ -24,7 +24,7 @@ T through_cdr(const T& in) {
   return out;
 }
 
-Batch collect(Algorithm algo, CopoTrainer** keep = nullptr) {
+Batch collect(Algorithm algo, LocalTrainer** keep = nullptr) {
   TrainConfig c;
   c.scene.scene = "roundabout";
   c.scene.num_agents = 16;
@@ -34,8 +34,8 @@ Batch collect(Algorithm algo, CopoTrainer** keep = nullptr) {
   c.num_envs = 1;  // one scene, the batch's steps consecutive
   c.fragment_length = 0;
   c.hidden = 16;
-  static std::vector<std::unique_ptr<CopoTrainer>> trainers;
-  trainers.push_back(std::make_unique<CopoTrainer>(c));
+  static std::vector<std::unique_ptr<LocalTrainer>> trainers;
+  trainers.push_back(std::make_unique<LocalTrainer>(c));
   Batch b;
   trainers.back()->collector().collect(trainers.back()->policy(), trainers.back()->lcf(), b);
   if (keep) *keep = trainers.back().get();
@@ -120,7 +120,7 @@ TEST(WireFormat, MalformedFragmentsAreRefusedWithTheField) {
 }
 
 TEST(WireFormat, PolicyUpdateRoundTrip) {
-  CopoTrainer* t = nullptr;
+  LocalTrainer* t = nullptr;
   collect(Algorithm::kCopo, &t);
   t->lcf().p = 0.3;
   t->lcf().q = std::log(0.2);

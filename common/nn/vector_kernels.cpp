@@ -3,19 +3,7 @@
 #include <cmath>
 #include <cstring>
 
-// Each kernel is cloned for these targets and dispatched by CPUID at load time. Sanitizer
-// builds keep one plain version (ifunc resolvers run before their runtimes start).
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define COPO_NO_TARGET_CLONES
-#endif
-#endif
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
-    !defined(COPO_NO_TARGET_CLONES)
-#define COPO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define COPO_CLONES
-#endif
+#include "common/nn/kernel_clones.h"
 
 namespace copo::nn {
 namespace {
@@ -76,17 +64,6 @@ COPO_CLONES bool all_finite(const float* __restrict x, size_t n) {
     bad |= static_cast<uint32_t>((u & 0x7f800000u) == 0x7f800000u);
   }
   return bad == 0;
-}
-
-COPO_CLONES void adam_update(float* __restrict params, const float* __restrict grads,
-                             double* __restrict m, double* __restrict v, size_t n, double lr,
-                             double beta1, double beta2, double c1, double c2, double eps) {
-  for (size_t i = 0; i < n; ++i) {
-    const double g = grads[i];
-    m[i] = beta1 * m[i] + (1.0 - beta1) * g;
-    v[i] = beta2 * v[i] + (1.0 - beta2) * g * g;
-    params[i] -= static_cast<float>(lr * (m[i] / c1) / (std::sqrt(v[i] / c2) + eps));
-  }
 }
 
 }  // namespace copo::nn

@@ -5,6 +5,7 @@ add_library(copo_render_lib STATIC
   top_down_renderer.cpp
   trajectory_renderer.cpp
   video_writer.cpp
+  render_session.cpp
 )
 target_include_directories(copo_render_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(copo_render_lib PUBLIC copo_sim PRIVATE PkgConfig::CAIRO)

@@ -14,8 +14,8 @@
 
 #include "common/logging.h"
 #include "common/nn/dnnl_mlp.h"
-#include "learner/copo_trainer.h"
 #include "learner/gemm_threads.h"
+#include "learner/local_trainer.h"
 
 namespace {
 
@@ -66,7 +66,7 @@ struct UpdateTiming {
 
 // The second of two updates (the first warms up the primitives and the caches).
 UpdateTiming time_update(copo::learner::TrainConfig c, const Batch& batch) {
-  copo::learner::CopoTrainer trainer(c);
+  copo::learner::LocalTrainer trainer(c);
   trainer.update(batch);
   UpdateTiming t;
   const uint64_t f0 = nn::gemm_flops();
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
     c.precision = precision;
     c.lcf_gradient = lcf_gradient;
     {
-      copo::learner::CopoTrainer probe(c);
+      copo::learner::LocalTrainer probe(c);
       if (probe.collector().obs_dim() != obs_dim)
         throw std::runtime_error("--obs-dim must be the roundabout's " +
                                  std::to_string(probe.collector().obs_dim()));

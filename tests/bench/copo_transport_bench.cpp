@@ -19,11 +19,11 @@
 #include <thread>
 #include <vector>
 
+#include "actor/wire_format.h"
 #include "common/dds/dds_flags.h"
 #include "common/logging.h"
 #include "idl/copoPubSubTypes.h"
-#include "learner/copo_trainer.h"
-#include "learner/wire_format.h"
+#include "learner/local_trainer.h"
 
 extern char** environ;
 
@@ -84,7 +84,7 @@ int run_sender(const Args& a) {
   if (a.phase == "fragments" || a.phase == "bare") {
     // A real fragment: sampled once, sent `fragments` times (conversion included each time).
     copo::learner::TrainConfig c = bench_config(a, a.id);
-    copo::learner::CopoTrainer trainer(c);
+    copo::learner::LocalTrainer trainer(c);
     copo::learner::Batch b;
     trainer.collector().collect(trainer.policy(), trainer.lcf(), b);
     const bool bare = a.phase == "bare";

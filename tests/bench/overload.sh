@@ -9,6 +9,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$ROOT/deploy/csv.sh"
 ACTORS=8 SECONDS_RUN=60 RUN_AHEAD=2 CONFIG="$ROOT/deploy/configs/intersection_copo.pbtxt"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -44,9 +45,9 @@ for p in "${PIDS[@]}"; do wait "$p" || true; done
 PIDS=()
 csv="$TMP/run/progress.csv"
 iters=$(($(wc -l < "$csv") - 1))
-trained=$(tail -1 "$csv" | awk -F, '{ print $25 }')
-rejected=$(tail -1 "$csv" | awk -F, '{ print $26 }')
-maxlag=$(tail -n +2 "$csv" | awk -F, 'BEGIN { m = 0 } { if ($28 > m) m = $28 } END { print m }')
+trained=$(csv_last "$csv" fragments)
+rejected=$(csv_last "$csv" rejected)
+maxlag=$(csv_column "$csv" policy_lag | awk 'BEGIN { m = 0 } { if ($1 > m) m = $1 } END { print m }')
 samples=$(IFS=,; echo "${rss[*]}")
 dropped=$(sed -n 's/.* \([0-9]*\) dropped (queue full).*/\1/p' "$TMP/learner.log" | tail -1)
 echo "{\"actors\": $ACTORS, \"seconds\": $SECONDS_RUN, \"run_ahead\": $RUN_AHEAD, \"learner_peak_rss_mb\": $peak, \"iterations\": $iters, \"fragments_trained\": ${trained:-0}, \"rejected\": ${rejected:-0}, \"dropped\": ${dropped:-0}, \"max_mean_policy_lag\": $maxlag, \"learner_rss_mb_per_s\": [$samples]}"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "common/config_error.h"
+#include "common/config/config_error.h"
 #include "learner/checkpoint.h"
 #include "learner/copo_trainer.h"
 

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "common/config_error.h"
-#include "learner/experiment_config.h"
+#include "actor/experiment_config.h"
+#include "common/config/config_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > (1u << 16)) return 0;

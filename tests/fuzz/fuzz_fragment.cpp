@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <cstring>
 
+#include "actor/wire_format.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/fragment_gate.h"
-#include "learner/wire_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > (1u << 22)) return 0;

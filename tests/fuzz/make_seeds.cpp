@@ -8,10 +8,10 @@
 #include <fstream>
 #include <string>
 
+#include "actor/wire_format.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/checkpoint.h"
-#include "learner/copo_trainer.h"
-#include "learner/wire_format.h"
+#include "learner/local_trainer.h"
 
 namespace {
 
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   c.scene = copo::sim::resolve_scene_config(c.scene);
   c.env_steps_per_batch = 20;
   c.hidden = 8;
-  copo::learner::CopoTrainer trainer(c);
+  copo::learner::LocalTrainer trainer(c);
   copo::wire::TrajectoryFragmentPubSubType type;
   for (int k = 0; k < 3; ++k) {
     copo::learner::Batch b;

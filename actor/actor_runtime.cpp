@@ -1,0 +1,163 @@
+#include "actor/actor_runtime.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+#include "actor/run_endpoint.h"
+#include "actor/sampler.h"
+#include "actor/send_credit.h"
+#include "actor/wire_format.h"
+#include "common/logging.h"
+#include "common/stop_signal.h"
+
+namespace copo::learner {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+Actor::Actor(const ActorSettings& settings, const TrainConfig& config)
+    : settings_(settings), config_(config), digest_(config_digest(config)) {
+  // The digest is the config's as the learner computes it; the sampling layout may differ.
+  if (settings_.scenes > 0) config_.num_envs = settings_.scenes;
+  if (settings_.fragment_length > 0) config_.fragment_length = settings_.fragment_length;
+}
+
+ActorSummary Actor::run() {
+  const ActorSettings& s = settings_;
+  const TrainConfig& c = config_;
+  const long c_batch = c.batch_env_steps();
+  const int fragment_length = c.fragment_steps();
+  Sampler sampler(c, s.actor_id);
+  nn::Mlp<float> policy({sampler.obs_dim(), c.hidden, c.hidden, 4});
+  LcfDistribution lcf;
+  // Inference on one thread (Eigen's and oneDNN's OpenMP), leaving the other cores to the
+  // learner and the other actors.
+  Eigen::setNbThreads(1);
+  nn::set_matmul_threads(1);
+  // Listeners before the endpoint: they outlive its node.
+  dds::QueueReader<wire::PolicyUpdate> policies(4);
+  RunEndpoint ep(s.dds, s.run_id, digest_, wire::ACTOR, s.actor_id);
+  ep.node().create_reader(ep.policy_topic(), dds::TopicKind::kLatest, &policies);
+  auto* writer = ep.node().create_writer(ep.fragment_topic(), dds::TopicKind::kStream);
+  PeerMonitor& peers = ep.peers();
+  HeartbeatPublisher& heartbeat = ep.heartbeat();
+  spdlog::info(
+      "actor {} of run {} on domain {}: {} scene(s) in turn, fragments of {} env steps, waiting "
+      "for the first policy",
+      s.actor_id, s.run_id, ep.options().domain, sampler.num_envs(), fragment_length);
+
+  ActorSummary out;
+  uint64_t& version = out.policy_version;
+  uint64_t& sequence = out.fragments_sent;
+  // A restarted actor is a new sender: its sequence numbers start again under a new incarnation.
+  out.incarnation =
+      (uint64_t(std::random_device{}()) << 32) ^ std::random_device{}() ^ uint64_t(::getpid());
+  bool have_policy = false, learner_up = false;
+  actor::SendCredit credit(double(c_batch) / fragment_length, s.run_ahead);
+  auto actors_alive = [&] { return peers.alive(wire::ACTOR, std::chrono::seconds(3)); };
+  auto may_send = [&] { return credit.may_send(actors_alive()); };
+  auto stopping = [&] { return stop_ || stop_requested(); };
+  auto last_version_at = Clock::now();
+  long bad_policies = 0, uneven_warnings = 0, env_steps = 0;
+  double busy_s = 0;  // sampling time, for the heartbeat's busy fraction
+  auto silent_since = Clock::now();
+  const auto start = Clock::now();
+  const auto silence = std::chrono::milliseconds(static_cast<long>(s.learner_silence * 1e3));
+  while (!stopping()) {
+    // Take the newest policy that has arrived; wait when there is nothing to sample with.
+    const bool waiting = !have_policy || !learner_up || !may_send();
+    for (auto u = policies.pop(waiting ? 200ms : 0ms); u; u = policies.pop(0ms)) {
+      try {
+        if (u->run_id() != s.run_id || u->config_digest() != digest_)
+          throw WireError("policy update of another run or config");
+        apply_policy_update(*u, policy, lcf);
+      } catch (const WireError& e) {
+        if (bad_policies++ < 5)
+          spdlog::warn("actor {}: policy update ignored: {}", s.actor_id, e.what());
+        continue;
+      }
+      // Synchronous: the learner says how many env steps each actor samples per version, in
+      // fragments of the layout's length (shorter when the share is shorter), scenes in turn.
+      int steps_now = fragment_length, fragments_now = 1;
+      if (u->synchronous() && u->sync_steps() > 0) {
+        const long share = static_cast<long>(u->sync_steps());
+        steps_now = static_cast<int>(std::min<long>(fragment_length, share));
+        fragments_now = static_cast<int>((share + steps_now - 1) / steps_now);
+        if (share % steps_now != 0 && uneven_warnings++ < 5)
+          spdlog::warn(
+              "actor {}: a synchronous share of {} env steps is not a whole number of {}-step "
+              "fragments; the batch will be larger",
+              s.actor_id, share, steps_now);
+      }
+      if (steps_now != sampler.fragment_length()) sampler.set_fragment_length(steps_now);
+      if (!have_policy || u->version() != version) {
+        credit.on_version(u->version(), u->synchronous(), u->queued_fragments(), actors_alive(),
+                          fragments_now);
+        last_version_at = Clock::now();
+      }
+      version = u->version();
+      have_policy = true;
+      if (u->num_agents() > 0 && u->num_agents() != sampler.num_agents())
+        sampler.set_num_agents(u->num_agents());
+      heartbeat.set_policy_version(version);
+    }
+    if (peers.learner_finished()) {
+      spdlog::info("actor {}: the learner finished the run", s.actor_id);
+      break;
+    }
+    const bool up = peers.alive(wire::LEARNER, silence) > 0;
+    if (up != learner_up) {
+      if (up)
+        spdlog::info("actor {}: learner up (policy version {})", s.actor_id, version);
+      else
+        spdlog::info("actor {}: learner silent, pausing", s.actor_id);
+      learner_up = up;
+      silent_since = Clock::now();
+    }
+    if (!learner_up) {
+      if (s.learner_timeout > 0 &&
+          Clock::now() - silent_since > std::chrono::duration<double>(s.learner_timeout)) {
+        spdlog::info("actor {}: no learner for {} s, stopping", s.actor_id, s.learner_timeout);
+        break;
+      }
+      continue;
+    }
+    if (have_policy && !may_send() && Clock::now() - last_version_at > std::chrono::seconds(10)) {
+      spdlog::info("actor {}: no new policy for 10 s at version {}; one more fragment", s.actor_id,
+                   version);
+      credit.on_stall();
+      last_version_at = Clock::now();
+    }
+    if (!have_policy || !may_send()) continue;
+    Batch b;
+    const auto sample_from = Clock::now();
+    sampler.collect_fragment(policy, lcf, b);
+    busy_s += std::chrono::duration<double>(Clock::now() - sample_from).count();
+    heartbeat.set_busy_fraction(busy_s /
+                                std::chrono::duration<double>(Clock::now() - start).count());
+    wire::TrajectoryFragment f = to_fragment(
+        b, {s.run_id, s.actor_id, sequence, version, c.scene.scene, digest_, out.incarnation});
+    // Blocks while the DDS history is full of unacknowledged samples (a learner that is slow to
+    // take them), not past a stop or its silence.
+    const bool sent = dds::write_blocking(writer, &f, [&] {
+      return !stopping() && peers.alive(wire::LEARNER, silence) > 0 && !peers.learner_finished();
+    });
+    if (sent) {
+      ++sequence;
+      credit.sent();
+      env_steps += b.env_steps;
+      heartbeat.set_fragments_sent(sequence);
+      heartbeat.set_env_steps_per_s(env_steps /
+                                    std::chrono::duration<double>(Clock::now() - start).count());
+    }
+  }
+  // Sent means delivered: wait (bounded) until the learner has acknowledged every fragment.
+  out.all_acknowledged = writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) ==
+                         ReturnCode_t::RETCODE_OK;
+  return out;
+}
+
+}  // namespace copo::learner

@@ -1,0 +1,56 @@
+#pragma once
+// Evaluation of a trained population (seed paper's protocol): whole episodes with stochastic
+// actions, every new agent's LCF drawn from the learned distribution, metrics per episode over
+// the learning agents that ended in it (rule-based vehicles of a mixed population excluded).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "actor/train_config.h"
+#include "common/nn/mlp.h"
+#include "common/random.h"
+#include "common/rl/gaussian_policy.h"
+#include "common/rl/lcf.h"
+#include "sim/scene.h"
+
+namespace copo::learner {
+
+struct EpisodeOutcome {
+  long agents_ended = 0, successes = 0, crashes = 0, out_of_road = 0, max_step = 0;
+  long agents_appeared = 0;
+  double reward_sum = 0;  // summed over the ended agents' lives
+  int steps = 0;
+  double success_rate() const { return agents_ended ? double(successes) / agents_ended : 0.0; }
+  double crash_rate() const { return agents_ended ? double(crashes) / agents_ended : 0.0; }
+  double out_of_road_rate() const {
+    return agents_ended ? double(out_of_road) / agents_ended : 0.0;
+  }
+  double max_step_rate() const { return agents_ended ? double(max_step) / agents_ended : 0.0; }
+  double reward_mean() const { return agents_ended ? reward_sum / agents_ended : 0.0; }
+  // The spec's definitions: (successes - crashes - out of road) / 1000, and -(failures).
+  double efficiency() const { return double(successes - crashes - out_of_road) / 1000.0; }
+  double safety() const { return -double(crashes + out_of_road); }
+};
+
+struct MeanStd {
+  double mean = 0, std = 0;
+};
+
+struct EvaluationSummary {
+  std::vector<EpisodeOutcome> episodes;
+  MeanStd success, crash, out_of_road, max_step, reward, efficiency, safety, failures;
+};
+
+MeanStd mean_std(const std::vector<double>& x);
+EvaluationSummary summarise(std::vector<EpisodeOutcome> episodes);
+
+// Called after every step with the scene (pictures); may be empty.
+using StepObserver = std::function<void(const sim::Scene&, const sim::StepResult&)>;
+
+// Runs one episode of `scene` from `seed` with the shared policy. `config` says whether the
+// policy sees the LCF feature; the policy's input size must be the scene's obs (+1 with LCF).
+EpisodeOutcome run_episode(sim::Scene& scene, const TrainConfig& config,
+                           const nn::Mlp<float>& policy, const LcfDistribution& lcf, uint64_t seed,
+                           Rng& rng, const StepObserver& observer = {});
+
+}  // namespace copo::learner

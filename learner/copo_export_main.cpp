@@ -1,0 +1,66 @@
+// copo_export: a policy export (the policy, the LCF distribution and the config, checksummed and
+// versioned; learner/policy_export.h) from a full checkpoint, for evaluation, pictures and
+// results in git. --run-dir exports a run's checkpoint.bin to policy.bin and every
+// snapshots/checkpoint_N.bin to snapshots/policy_N.bin.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+
+#include "actor/experiment_config.h"
+#include "common/framed_file.h"
+#include "learner/checkpoint.h"
+#include "learner/policy_export.h"
+
+namespace {
+
+void export_one(const std::string& from, const std::string& to) {
+  namespace L = copo::learner;
+  const std::string bytes = copo::read_whole_file(from, "checkpoint");
+  const copo::proto::Checkpoint ckpt = L::parse_checkpoint_bytes(bytes, from);
+  const std::string name = std::filesystem::path(from).filename();
+  L::write_policy_export(to, L::export_policy(ckpt, name, bytes));
+  L::load_trained_policy(to);  // the export reads back and fits its config
+  std::printf("%s -> %s (%ld env steps, %ju bytes)\n", from.c_str(), to.c_str(),
+              static_cast<long>(ckpt.env_steps()),
+              static_cast<uintmax_t>(std::filesystem::file_size(to)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  namespace L = copo::learner;
+  CLI::App app{"Export a trained policy (eval-only) from a checkpoint"};
+  std::string checkpoint, out, run_dir, show;
+  auto* c = app.add_option("--checkpoint", checkpoint, "a checkpoint.bin");
+  app.add_option("--show-config", show,
+                 "print the config that an export or a checkpoint was trained with, and exit");
+  app.add_option("--out", out, "the export to write (with --checkpoint)");
+  app.add_option("--run-dir", run_dir, "export a run directory's checkpoint and snapshots")
+      ->excludes(c);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (!show.empty()) {
+      const L::TrainedPolicy p = L::load_trained_policy(show);
+      std::printf("%s", L::experiment_text(L::to_proto(p.config)).c_str());
+      return 0;
+    }
+    if (!checkpoint.empty()) {
+      if (out.empty()) throw std::runtime_error("--checkpoint needs --out");
+      export_one(checkpoint, out);
+      return 0;
+    }
+    if (run_dir.empty()) throw std::runtime_error("give --checkpoint and --out, or --run-dir");
+    export_one(run_dir + "/checkpoint.bin", run_dir + "/policy.bin");
+    if (!fs::is_directory(run_dir + "/snapshots")) return 0;
+    for (const auto& e : fs::directory_iterator(run_dir + "/snapshots")) {
+      const std::string name = e.path().filename();
+      if (name.rfind("checkpoint_", 0) != 0 || e.path().extension() != ".bin") continue;
+      export_one(e.path(), (e.path().parent_path() / ("policy_" + name.substr(11))).string());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "copo_export: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,126 @@
+// Policy exports: an export evaluates exactly as its checkpoint does, is a small fraction of its
+// size, and a corrupt or mismatched file is refused with a reason.
+#include "learner/policy_export.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "actor/evaluation.h"
+#include "actor/experiment_config.h"
+#include "common/config/config_error.h"
+#include "learner/checkpoint.h"
+#include "learner/local_trainer.h"
+
+namespace copo::learner {
+namespace {
+
+TrainConfig tiny() {
+  TrainConfig c;
+  c.scene.scene = "intersection";
+  c.scene.num_agents = 4;
+  c.scene = sim::resolve_scene_config(c.scene);
+  c.env_steps_per_batch = 60;
+  c.num_envs = 1;
+  c.fragment_length = 0;
+  c.hidden = 16;
+  c.minibatch = 64;
+  c.sgd_epochs = 1;
+  return c;
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("copo_export_test_" + name)).string();
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+EpisodeOutcome one_episode(const TrainedPolicy& p) {
+  sim::Scene scene(p.config.scene);
+  Rng rng(5);
+  return run_episode(scene, p.config, p.policy, p.lcf, 77, rng);
+}
+
+TEST(PolicyExport, EvaluatesExactlyAsItsCheckpoint) {
+  LocalTrainer t(tiny());
+  t.train_iteration();
+  t.lcf().p = 0.3;  // a non-default LCF must travel too
+  const std::string ckpt_path = temp_path("ckpt.bin"), export_path = temp_path("policy.bin");
+  write_checkpoint_file(ckpt_path, t.checkpoint());
+  const std::string ckpt_bytes = bytes_of(ckpt_path);
+  write_policy_export(export_path,
+                      export_policy(read_checkpoint_file(ckpt_path), "ckpt.bin", ckpt_bytes));
+  const TrainedPolicy a = load_trained_policy(ckpt_path), b = load_trained_policy(export_path);
+  auto params = [](const nn::Mlp<float>& n) {
+    return std::vector<float>(n.params().begin(), n.params().end());
+  };
+  EXPECT_EQ(params(a.policy), params(b.policy));
+  EXPECT_EQ(params(b.policy), params(t.policy()));
+  EXPECT_EQ(b.lcf.p, 0.3);
+  EXPECT_EQ(b.env_steps, t.env_steps());
+  EXPECT_EQ(to_proto(a.config).SerializeAsString(), to_proto(b.config).SerializeAsString());
+  const EpisodeOutcome x = one_episode(a), y = one_episode(b);
+  EXPECT_EQ(x.successes, y.successes);
+  EXPECT_EQ(x.crashes, y.crashes);
+  EXPECT_EQ(x.reward_sum, y.reward_sum);
+  // The policy and LCF only: a checkpoint carries three value networks and Adam's moments.
+  EXPECT_LT(std::filesystem::file_size(export_path) * 10, std::filesystem::file_size(ckpt_path));
+  const proto::PolicyExport e = read_policy_export(export_path);
+  EXPECT_EQ(e.source(), "ckpt.bin");
+  EXPECT_EQ(e.source_checksum(), fnv1a64(ckpt_bytes));
+  // Settings apply to the saved config (e.g. evaluation with another agent count).
+  EXPECT_EQ(load_trained_policy(export_path, {"num_agents=3"}).config.scene.num_agents, 3);
+  EXPECT_THROW(load_trained_policy(export_path, {"num_agent=3"}), ConfigError);
+  std::filesystem::remove(ckpt_path);
+  std::filesystem::remove(export_path);
+}
+
+void expect_refused(const std::string& bytes, const std::string& words) {
+  const std::string path = temp_path("bad.bin");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << bytes;
+  }
+  try {
+    load_trained_policy(path);
+    ADD_FAILURE() << "accepted; expected '" << words << "'";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(PolicyExport, CorruptOrMismatchedFilesAreRefusedWithAReason) {
+  LocalTrainer t(tiny());
+  const std::string path = temp_path("good.bin");
+  write_policy_export(path, export_policy(t.checkpoint(), "x", ""));
+  const std::string good = bytes_of(path);
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x10;
+  expect_refused(flipped, "checksum mismatch");
+  expect_refused(good.substr(0, good.size() - 9), "truncated");
+  expect_refused("XXXXXXXX" + good.substr(8), "neither a checkpoint nor a policy export");
+  expect_refused("", "neither a checkpoint nor a policy export");
+  // A well-framed export whose policy does not fit its own config.
+  proto::PolicyExport e = export_policy(t.checkpoint(), "x", "");
+  e.mutable_policy()->mutable_params()->RemoveLast();
+  write_policy_export(path, e);
+  expect_refused(bytes_of(path), "parameters, its layer sizes need");
+  e = export_policy(t.checkpoint(), "x", "");
+  e.set_lcf_q(std::numeric_limits<double>::quiet_NaN());
+  write_policy_export(path, e);
+  expect_refused(bytes_of(path), "LCF parameters are not finite");
+  e = export_policy(t.checkpoint(), "x", "");
+  e.mutable_config()->set_hidden(32);
+  write_policy_export(path, e);
+  expect_refused(bytes_of(path), "hidden layers");
+  EXPECT_THROW(load_trained_policy(temp_path("missing.bin")), CheckpointError);
+}
+
+}  // namespace
+}  // namespace copo::learner
