@@ -7,6 +7,7 @@
 #include "common/logging.h"
 #include "common/random.h"
 #include "sim/idm_driver.h"
+#include "sim/reference_actions.h"
 #include "sim/render/top_down_renderer.h"
 #include "sim/render/trajectory_renderer.h"
 #include "sim/render/video_writer.h"
@@ -51,7 +52,7 @@ void simple_policy_actions(const RenderRequest& f, const Scene& scene, int t,
     if (f.policy == "random") {
       act = {static_cast<float>(rng.uniform(-1, 1)), static_cast<float>(rng.uniform(-1, 1))};
     } else {
-      act = {static_cast<float>(0.15 * std::sin(0.05 * t + a.id)), 1.0f};
+      act = copo::sim::sinusoid_action(a.id, t);
     }
     actions.push_back({a.id, act});
   }

@@ -13,6 +13,7 @@
 
 #include "common/logging.h"
 #include "sim/idm_driver.h"
+#include "sim/reference_actions.h"
 #include "sim/route_follower.h"
 #include "sim/scene.h"
 
@@ -26,7 +27,7 @@ void sinusoid_actions(const copo::sim::StepResult& r, int t, std::vector<AgentAc
   out.clear();
   for (const auto& a : r.agents) {
     if (a.done) continue;
-    out.push_back({a.id, {static_cast<float>(0.1 * std::sin(0.1 * t + 0.7 * a.id)), 1.0f}});
+    out.push_back({a.id, copo::sim::sinusoid_action(a.id, t)});
   }
 }
 
