@@ -66,6 +66,7 @@ ActorSummary Actor::run() {
   auto silent_since = Clock::now();
   const auto start = Clock::now();
   const auto silence = std::chrono::milliseconds(static_cast<long>(s.learner_silence * 1e3));
+  Batch b;  // its buffers are kept from fragment to fragment
   while (!stopping()) {
     // Take the newest policy that has arrived; wait when there is nothing to sample with.
     const bool waiting = !have_policy || !learner_up || !may_send();
@@ -132,7 +133,6 @@ ActorSummary Actor::run() {
       last_version_at = Clock::now();
     }
     if (!have_policy || !may_send()) continue;
-    Batch b;
     const auto sample_from = Clock::now();
     sampler.collect_fragment(policy, lcf, b);
     busy_s += std::chrono::duration<double>(Clock::now() - sample_from).count();

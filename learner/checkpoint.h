@@ -25,6 +25,14 @@ void write_checkpoint_file(const std::string& path, const proto::Checkpoint& ckp
 // Throws CheckpointError naming the path and what is wrong (missing, truncated, bad magic,
 // wrong version, checksum mismatch, unparsable).
 proto::Checkpoint read_checkpoint_file(const std::string& path);
+// The framed-file layer with its errors as CheckpointError (checkpoints and policy exports):
+// the payload of `file` after the frame's checks, the framed payload written atomically, a file's
+// bytes.
+std::string checked_payload(const FrameKind& kind, const std::string& file,
+                            const std::string& name);
+void write_framed(const std::string& path, const FrameKind& kind, const std::string& payload);
+std::string read_policy_file(const std::string& path, const char* noun);
+
 // True when the bytes start with a checkpoint's magic.
 bool is_checkpoint_bytes(const std::string& file);
 // The same checks on a file's bytes; `name` goes into the messages.

@@ -508,8 +508,11 @@ proto::Checkpoint CopoTrainer::checkpoint_with(const std::vector<SceneSamplingSt
 
 void CopoTrainer::restore(const proto::Checkpoint& c) {
   check_restorable(c);
+  apply_checkpoint(c);
+}
+
+void CopoTrainer::apply_checkpoint(const proto::Checkpoint& c) {
   const Rng::State trainer_rng = load_rng(c.trainer_rng());
-  sampling_state(c);  // checks the random states' sizes
   for (int k = 0; k < 4; ++k) {
     nn::Mlp<float>& net = k == 0 ? policy_ : values_[k - 1];
     const proto::Network& n = c.networks(k);
@@ -567,6 +570,8 @@ void CopoTrainer::check_restorable(const proto::Checkpoint& c) const {
   }
   if (c.lcf_adam().first_moment_size() != 2 || c.lcf_adam().second_moment_size() != 2)
     throw CheckpointError("checkpoint LCF optimiser state has the wrong size");
+  load_rng(c.trainer_rng());  // the random states' sizes
+  sampling_state(c);
 }
 
 std::vector<SceneSamplingState> CopoTrainer::sampling_state(const proto::Checkpoint& c) {

@@ -100,6 +100,8 @@ class CopoTrainer {
   static std::vector<SceneSamplingState> sampling_state(const proto::Checkpoint& ckpt);
   // Every check of restore(), changing nothing; throws CheckpointError.
   void check_restorable(const proto::Checkpoint& ckpt) const;
+  // restore() after the checks: takes the networks, optimisers, LCF, counters, random state.
+  void apply_checkpoint(const proto::Checkpoint& ckpt);
 
  private:
   void predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]);

@@ -32,7 +32,7 @@ void LocalTrainer::restore(const proto::Checkpoint& ckpt) {
   if (!envs.empty() && static_cast<int>(envs.size()) != sampler_.num_envs())
     throw CheckpointError("checkpoint has the sampling state of " + std::to_string(envs.size()) +
                           " scenes, this run has " + std::to_string(sampler_.num_envs()));
-  CopoTrainer::restore(ckpt);
+  apply_checkpoint(ckpt);
   if (!envs.empty()) sampler_.restore(envs);
 }
 

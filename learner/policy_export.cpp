@@ -77,22 +77,13 @@ void write_policy_export(const std::string& path, const proto::PolicyExport& e) 
   std::string payload;
   if (!e.SerializeToString(&payload))
     throw CheckpointError(path + ": cannot serialise the policy export");
-  try {
-    write_file_atomically(path, frame(kExportFrame, payload));
-  } catch (const FramedFileError& err) {
-    throw CheckpointError(err.what());
-  }
+  write_framed(path, kExportFrame, payload);
 }
 
 namespace {
 
 proto::PolicyExport parse_export(const std::string& bytes, const std::string& path) {
-  std::string payload;
-  try {
-    payload = unframe(kExportFrame, bytes, path);
-  } catch (const FramedFileError& err) {
-    throw CheckpointError(err.what());
-  }
+  const std::string payload = checked_payload(kExportFrame, bytes, path);
   proto::PolicyExport e;
   if (!e.ParseFromString(payload))
     throw CheckpointError(path + ": the policy export's payload does not parse");
@@ -104,21 +95,12 @@ proto::PolicyExport parse_export(const std::string& bytes, const std::string& pa
 }  // namespace
 
 proto::PolicyExport read_policy_export(const std::string& path) {
-  try {
-    return parse_export(read_whole_file(path, "policy export"), path);
-  } catch (const FramedFileError& err) {
-    throw CheckpointError(err.what());
-  }
+  return parse_export(read_policy_file(path, "policy export"), path);
 }
 
 TrainedPolicy load_trained_policy(const std::string& path,
                                   const std::vector<std::string>& settings) {
-  std::string bytes;
-  try {
-    bytes = read_whole_file(path, "policy file");
-  } catch (const FramedFileError& err) {
-    throw CheckpointError(err.what());
-  }
+  const std::string bytes = read_policy_file(path, "policy file");
   proto::PolicyExport e;
   if (is_checkpoint_bytes(bytes)) {
     const proto::Checkpoint ckpt = parse_checkpoint_bytes(bytes, path);

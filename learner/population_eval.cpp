@@ -71,7 +71,9 @@ std::vector<ProtocolRow> evaluate_run(const std::string& run_dir,
     const auto key = std::make_pair(k.path, with_final_lcf || k.is_final);
     auto it = done.find(key);
     if (it != done.end()) return it->second;
-    const TrainedPolicy p = load_trained_policy(k.path, config_settings);
+    const TrainedPolicy loaded =
+        k.is_final ? TrainedPolicy{} : load_trained_policy(k.path, config_settings);
+    const TrainedPolicy& p = k.is_final ? final_policy : loaded;
     EvaluationSummary r =
         evaluate_population(p, with_final_lcf ? final_policy.lcf : p.lcf, settings);
     std::printf("  %s at %ld env steps%s: success %.3f failures/episode %.1f reward %.1f\n",
