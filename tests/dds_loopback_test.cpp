@@ -330,6 +330,8 @@ TEST(Heartbeats, MonitorTracksPeersAndIgnoresOtherRuns) {
     ASSERT_EQ(up.size(), 1u);
     EXPECT_EQ(up[0], "actor 3 up");
     EXPECT_FALSE(monitor.learner_finished());
+    // The other run's and other config's heartbeats may come after this actor's: wait for them.
+    for (int i = 0; i < 100 && monitor.foreign() == 0; ++i) std::this_thread::sleep_for(20ms);
   }
   EXPECT_GT(monitor.foreign(), 0);
   // Silence: after the publishers stop, the actor goes.
