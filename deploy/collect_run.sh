@@ -25,7 +25,7 @@ done
 name="$(basename "$RUN")" out="$DEST/$(basename "$RUN")"
 # The label: the name without its scene and seed ("copo", "copo_authors_code").
 label="${name%_s[0-9]*}"
-for scene in roundabout intersection tollgate bottleneck parking_lot; do label="${label#${scene}_}"; done
+for scene in $("$BUILD/learner/copo_export" --list-scenes); do label="${label#${scene}_}"; done
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 "$BUILD/learner/copo_export" --run-dir "$RUN" > /dev/null

@@ -30,12 +30,14 @@ for t in copo_eval copo_plot copo_export; do
   [ -x "$BUILD/learner/$t" ] || bash "$ROOT/deploy/build.sh"
 done
 mkdir -p "$OUT"
+# The registered scenes, in their order (scene plug-ins register themselves).
+SCENES="$("$BUILD/learner/copo_export" --list-scenes | tr '\n' ' ')"
 declare -A GROUP  # "scene algo" -> comma-separated run directories
 for d in "$RUNS"/*_s[0-9]*; do
   [ -f "$d/progress.csv" ] && [ "$(wc -l < "$d/progress.csv")" -gt 1 ] || continue
   name="$(basename "$d")"
   seedless="${name%_s[0-9]*}"
-  for scene in roundabout intersection tollgate bottleneck parking_lot; do
+  for scene in $SCENES; do
     case "$seedless" in "${scene}_"*) GROUP["$scene ${seedless#${scene}_}"]+="${GROUP["$scene ${seedless#${scene}_}"]:+,}$d" ;; esac
   done
 done
@@ -202,10 +204,10 @@ done
   echo
   echo "## Test success / failures per episode"
   echo
-  awk -F, -v fr=0 'NR > 1 && $3 == fr {
+  awk -F, -v fr=0 -v scene_order="$SCENES" 'NR > 1 && $3 == fr {
       k = $1 SUBSEP $2; s[k] += $6; f[k] += $12; n[k]++; st[k] += $4; algos[$1] = 1; scenes[$2] = 1 }
     END {
-      ns = split("roundabout intersection tollgate bottleneck parking_lot", order, " ")
+      ns = split(scene_order, order, " ")
       line = "| |"; sep = "|---|"
       for (i = 1; i <= ns; i++) if (order[i] in scenes) { line = line " " order[i] " |"; sep = sep "---|" }
       print line; print sep
@@ -264,7 +266,7 @@ done
   echo
   awk -F, 'NR > 1 { k = $1 SUBSEP $3 SUBSEP $2; s[k] += $6; n[k]++; rows[$1 SUBSEP $3] = 1; scenes[$2] = 1 }
     END {
-      ns = split("roundabout intersection tollgate bottleneck parking_lot", order, " ")
+      ns = split(scene_order, order, " ")
       line = "| algorithm | IDM share |"; sep = "|---|---|"
       for (i = 1; i <= ns; i++) if (order[i] in scenes) { line = line " " order[i] " |"; sep = sep "---|" }
       print line; print sep

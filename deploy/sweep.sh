@@ -50,6 +50,11 @@ for scene in $SCENES; do
       i=$((i + 1))
       [ $((i % N)) -eq "$K" ] || continue
       dir="$OUT/${scene}_${algo}_s${seed}"
+      # Collected on another machine (its run directory is not here): already done.
+      if [ -n "$COLLECT" ] && [ ! -d "$dir" ] && [ -f "$COLLECT/$(basename "$dir")/protocols.csv" ]; then
+        echo "sweep: $dir collected in $COLLECT, skipped" >&2
+        continue
+      fi
       if [ -f "$dir/done" ]; then
         echo "sweep: $dir finished, skipped" >&2
         # A run that finished before its collection (a stop in between) is collected now.

@@ -10,6 +10,7 @@
 #include "common/framed_file.h"
 #include "learner/checkpoint.h"
 #include "learner/policy_export.h"
+#include "sim/scene_catalog.h"
 
 namespace {
 
@@ -38,8 +39,14 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "the export to write (with --checkpoint)");
   app.add_option("--run-dir", run_dir, "export a run directory's checkpoint and snapshots")
       ->excludes(c);
+  bool list_scenes = false;
+  app.add_flag("--list-scenes", list_scenes, "print the registered scenes' names, and exit");
   CLI11_PARSE(app, argc, argv);
   try {
+    for (const std::string& name :
+         list_scenes ? copo::sim::scene_names() : std::vector<std::string>{})
+      std::printf("%s\n", name.c_str());
+    if (list_scenes) return 0;
     if (!show.empty()) {
       const L::TrainedPolicy p = L::load_trained_policy(show);
       std::printf("%s", L::experiment_text(L::to_proto(p.config)).c_str());

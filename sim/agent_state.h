@@ -51,11 +51,6 @@ struct AgentState {
   bool crashed = false;      // a contact with another vehicle or a booth in this step's substeps
   bool hit_vehicle = false;  // one of those contacts was with another vehicle
   float reward = 0.0f;
-  int toll_steps = -1;  // env steps seen inside the toll block (-1: not entered yet)
-  bool in_toll_block = false;
-  // tollgate_metadrive_rules: a respawned agent, whose "waited" flag reads the counter that all
-  // respawned agents share (MetaDrive 0.2.5's shared observation object).
-  bool shares_toll_counter = false;
   double route_length = 0;  // sum of lane-0 lengths of the route's roads
   double progress = 0;      // fraction of route_length covered
 

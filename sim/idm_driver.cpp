@@ -7,6 +7,8 @@
 
 namespace copo::sim {
 
+std::unique_ptr<BackgroundTraffic> make_idm_traffic() { return std::make_unique<IdmDriver>(); }
+
 IdmDriver::Memory& IdmDriver::memory(AgentId id) {
   if (id >= static_cast<int>(memory_.size())) memory_.resize(id + 1);
   return memory_[id];
@@ -228,7 +230,7 @@ Action IdmDriver::act(const Scene& scene, const AgentState& a) {
     const Lane& ln = r.lanes[successor_lane(m.target, static_cast<int>(r.lanes.size()))];
     if (q > pos && to_end > 20.0) break;
     if (ln.is_arc()) v0 = std::min(v0, 3.6 * std::sqrt(p_.max_lateral_acc * ln.radius()));
-    if (q > pos && r.toll_block) v0 = std::min(v0, p_.creep_kmh);  // approach the gate slowly
+    if (q > pos && scene.rules().slow_approach(r)) v0 = std::min(v0, p_.creep_kmh);
   }
   Gap lead = front;
   if (a.on_route && a.lane != m.target && a.lane >= 0 && a.lane < n) {
@@ -256,9 +258,8 @@ Action IdmDriver::act(const Scene& scene, const AgentState& a) {
         (a.x - a.last_x) * std::cos(a.heading) + (a.y - a.last_y) * std::sin(a.heading);
     if (forward < 0.02) throttle = 0.0;
   }
-  // Tollgate: stand in the gate until the wait is over.
-  if (scene.spec().toll.enabled && a.in_toll_block && a.toll_steps < scene.spec().toll.wait_steps)
-    throttle = -1.0;
+  // The scene's rules may hold the vehicle (Tollgate: in the gate until the wait is over).
+  if (scene.rules().holds(a)) throttle = -1.0;
 
   // Lateral: PID on the heading error to the lane 1 m ahead plus PID on the lateral offset.
   const Lane& target = road.lanes[m.target];

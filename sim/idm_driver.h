@@ -6,6 +6,7 @@
 // use it as a baseline for learning agents.
 #include <vector>
 
+#include "sim/background_traffic.h"
 #include "sim/scene.h"
 
 namespace copo::sim {
@@ -36,13 +37,13 @@ struct IdmParams {
   double min_turn_radius = 3.5;  // lane centre radius the car can follow (wheelbase 2.47 m, 40 deg)
 };
 
-class IdmDriver {
+class IdmDriver : public BackgroundTraffic {
  public:
   explicit IdmDriver(IdmParams params = {}) : p_(params) {}
 
   // Takes the step's snapshot of every body in the world; call once per step before act().
-  void observe(const Scene& scene);
-  Action act(const Scene& scene, const AgentState& agent);
+  void observe(const Scene& scene) override;
+  Action act(const Scene& scene, const AgentState& agent) override;
   // observe() + act() for every learning agent that is alive (a baseline policy).
   void act_all(const Scene& scene, std::vector<AgentAction>& out);
 

@@ -30,10 +30,9 @@ void RoadNetwork::finalize() {
   for (const Road& r : roads_) {
     if (r.spawn) spawn_roads_.push_back(r.id);
     if (r.destination) destination_roads_.push_back(r.id);
-    if (r.parking_entry) {
-      if (r.parking_space >= static_cast<int>(parking_entries_.size()))
-        parking_entries_.resize(r.parking_space + 1, -1);
-      parking_entries_[r.parking_space] = r.id;
+    if (r.zone_entry) {
+      if (r.zone >= static_cast<int>(zone_entries_.size())) zone_entries_.resize(r.zone + 1, -1);
+      zone_entries_[r.zone] = r.id;
     }
   }
   // Spawn slots every 8 m along each spawn lane, over the road length minus 10 m.

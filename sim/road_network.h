@@ -22,14 +22,15 @@ struct Road {
   bool destination = false;        // outbound exit road: agents may be sent here
   bool sidewalk_right = false;     // a 3 m sidewalk beyond the right edge (drawn; it is off-road)
   int arm = -1;                    // index of the arm an entry/exit road belongs to
-  bool toll_block = false;         // Tollgate: the booth section with its speed limit and wait
   bool fan = false;                // lanes converge or diverge (widening / narrowing sections)
   bool single_spawn_slot = false;  // one slot at s = 4 whatever the length (Parking Lot)
-  int parking_space = -1;          // Parking Lot: the space this road enters or leaves
-  bool parking_entry = false;      // the road into the space (a destination)
-  double success_s = -1;  // success once s >= this on a destination road; -1: 5 m from the end
-  int priority = 0;       // right of way at crossings and merges (the rule-based driver yields
-                          // to higher priority): the ring of a roundabout, straight movements
+  // A scene-defined area the road belongs to, for the scene's rules (sim/scene_rules.h): a
+  // parking space's index, the toll block. -1: none.
+  int zone = -1;
+  bool zone_entry = false;  // the road into its zone (a destination)
+  double success_s = -1;    // success once s >= this on a destination road; -1: 5 m from the end
+  int priority = 0;         // right of way at crossings and merges (the rule-based driver yields
+                            // to higher priority): the ring of a roundabout, straight movements
 };
 
 // The lane of road `to` that lane `lane` of a road with `from_lanes` lanes continues on.
@@ -86,9 +87,9 @@ class RoadNetwork {
   std::span<const int> destination_roads() const { return destination_roads_; }
   std::span<const SpawnSlot> spawn_slots() const { return slots_; }
   int spawn_capacity() const { return static_cast<int>(slots_.size()); }
-  // Parking Lot: the road into space k (0-based), and the number of spaces (0 elsewhere).
-  int num_parking_spaces() const { return static_cast<int>(parking_entries_.size()); }
-  int parking_entry_road(int space) const { return parking_entries_[space]; }
+  // The roads into zones 0, 1, ... (Parking Lot: its spaces); zero where no road enters one.
+  int num_zone_entries() const { return static_cast<int>(zone_entries_.size()); }
+  int zone_entry_road(int zone) const { return zone_entries_[zone]; }
 
   // Fewest-roads route from `from` to `to`, both included; empty when unreachable.
   const std::vector<int>& route(int from, int to) const { return routes_[from * num_roads() + to]; }
@@ -116,7 +117,7 @@ class RoadNetwork {
   std::vector<SpawnSlot> slots_;
   std::vector<std::vector<int>> routes_;
   std::vector<std::vector<int>> reachable_;
-  std::vector<int> parking_entries_;
+  std::vector<int> zone_entries_;
   std::vector<int> lane_base_;
   std::vector<std::vector<LaneConflict>> conflicts_;
   void compute_conflicts();

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "sim/geometry.h"
-#include "sim/idm_driver.h"
 
 namespace copo::sim {
 
@@ -34,13 +33,15 @@ std::atomic<long> scenes_constructed{0};
 
 long Scene::constructed() { return scenes_constructed.load(); }
 
-Scene::Scene(const SceneConfig& config)
+Scene::Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traffic)
     : config_(resolve_scene_config(config)),
       spec_(scene_spec(config_.scene)),
       network_(spec_.network),
       lidar_(config_.lidar_rays, config_.lidar_range),
       rng_(config_.seed),
-      respawn_one_random_(config_.respawn_rule == "one_random") {
+      respawn_one_random_(config_.respawn_rule == "one_random"),
+      rules_(spec_.make_rules ? spec_.make_rules(config_) : std::make_unique<SceneRules>()),
+      traffic_(std::move(traffic)) {
   scenes_constructed.fetch_add(1);
   obs_dim_ = spec_.observation.dim(config_.lidar_rays);
   if (spec_.observation.side_rays > 0)
@@ -76,13 +77,12 @@ void Scene::clear_world() {
   VehicleParams params;
   params.allow_reverse = spec_.allow_reverse;
   physics_ = std::make_unique<PhysicsWorld>(params);
-  space_taken_by_.assign(network_->num_parking_spaces(), -1);
+  rules_->reset(*network_);
   for (const StaticBox& b : spec_.static_boxes)
     physics_->add_static_box(b.x, b.y, b.heading, b.length, b.width, b.height);
   episode_step_ = 0;
   next_id_ = 0;
   respawns_by_road_.assign(network_->num_roads(), 0);
-  shared_toll_steps_ = 0;
   result_.episode_done = false;
   counts_[0] = counts_[1] = PopulationCounts{};
 }
@@ -101,10 +101,10 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
       const int j = k + static_cast<int>(rng_.uniform_int(order.size() - k));
       std::swap(order[k], order[j]);
     }
-    // Agents that start in parking spaces first, so that entrance agents choose among the
-    // spaces that are still free (only entrance agents hold a space as their destination).
+    // The rules may want some slots filled first (Parking Lot: agents in spaces, so that
+    // entrance agents choose among the spaces that are still free).
     std::stable_partition(order.begin(), order.begin() + config_.num_agents,
-                          [&](int i) { return network_->road(slots[i].road).parking_space >= 0; });
+                          [&](int i) { return rules_->spawns_first(*network_, slots[i]); });
     for (int k = 0; k < config_.num_agents; ++k) {
       const SpawnSlot& slot = slots[order[k]];
       const double ds = rng_.uniform(-1.0, 1.0);
@@ -133,22 +133,7 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
 }
 
 int Scene::choose_destination(int road) {
-  const RoadNetwork& net = *network_;
-  const std::vector<int>& dests = net.reachable_destinations(road);
-  candidates_.clear();
-  if (net.num_parking_spaces() == 0) {
-    candidates_ = dests;
-  } else if (net.road(road).parking_space >= 0) {
-    // An agent leaving a space targets a random exit.
-    for (int d : dests)
-      if (!net.road(d).parking_entry) candidates_.push_back(d);
-  } else {
-    // An agent from an entrance targets a space that nobody else is heading for.
-    for (int d : dests) {
-      const Road& r = net.road(d);
-      if (r.parking_entry && space_taken_by_[r.parking_space] < 0) candidates_.push_back(d);
-    }
-  }
+  rules_->destinations(*network_, road, candidates_);
   if (candidates_.empty()) return -1;
   return candidates_[rng_.uniform_int(candidates_.size())];
 }
@@ -161,14 +146,7 @@ AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_
   const double h = ln.heading_at(s) + heading_offset;
   if (destination < 0) destination = choose_destination(road);
   if (destination < 0) return nullptr;
-  if (net.road(destination).parking_entry) {
-    const int space = net.road(destination).parking_space;
-    if (space_taken_by_[space] >= 0)
-      throw std::invalid_argument("parking space " + std::to_string(space + 1) +
-                                  " is already the destination of agent " +
-                                  std::to_string(space_taken_by_[space]));
-    space_taken_by_[space] = next_id_;
-  }
+  rules_->on_destination(net, destination, next_id_);
   const std::vector<int>& route = net.route(road, destination);
   if (route.empty())
     throw std::invalid_argument("no route from road " + net.road(road).name + " to road " +
@@ -235,10 +213,11 @@ void Scene::apply_actions(std::span<const AgentAction> actions) {
   bool any_rule_based = false;
   for (const AgentState& a : agents_) any_rule_based |= a.alive() && a.rule_based;
   if (any_rule_based) {
-    if (!idm_) idm_ = std::make_unique<IdmDriver>();
-    idm_->observe(*this);
+    if (!traffic_) traffic_ = make_idm_traffic();
+    traffic_->observe(*this);
     for (size_t i = 0; i < agents_.size(); ++i)
-      if (agents_[i].alive() && agents_[i].rule_based) pending_[i] = idm_->act(*this, agents_[i]);
+      if (agents_[i].alive() && agents_[i].rule_based)
+        pending_[i] = traffic_->act(*this, agents_[i]);
   }
   for (size_t i = 0; i < agents_.size(); ++i) {
     AgentState& a = agents_[i];
@@ -325,9 +304,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   for (AgentState& a : agents_) {
     if (!a.alive() || a.termination == Termination::kNone) continue;
     ++counts_[a.rule_based].ended[static_cast<int>(a.termination)];
-    if (const Road& dest = network_->road(a.destination); dest.parking_entry) {
-      if (space_taken_by_[dest.parking_space] == a.id) space_taken_by_[dest.parking_space] = -1;
-    }
+    rules_->on_end(*network_, a);
     const bool stays =
         (a.termination == Termination::kCrash || a.termination == Termination::kOutOfRoad) &&
         config_.delay_done > 0;
@@ -407,38 +384,25 @@ void Scene::compute_reward_and_termination(AgentState& a) {
   const RoadNetwork& net = *network_;
   const std::vector<int>& route = *a.route;
   const Vec2 p{a.x, a.y}, last{a.last_x, a.last_y};
-  // Toll block: count the steps inside; leaving it before the wait is over is out of road.
-  bool left_toll_early = false;
-  if (spec_.toll.enabled) {
-    const bool inside = a.on_route && net.road(a.road).toll_block;
-    if (inside) {
-      a.toll_steps = a.toll_steps < 0 ? 1 : a.toll_steps + 1;
-      if (a.shares_toll_counter) ++shared_toll_steps_;
-    } else if (a.in_toll_block) {
-      left_toll_early = a.toll_steps < spec_.toll.wait_steps;
-    }
-    a.in_toll_block = inside;
-  }
+  // The scene's own rules first (Tollgate: leaving the toll block before the wait is over).
+  const bool broke_rule = rules_->breaks_rule(net, a);
   Termination t = Termination::kNone;
-  bool penalised = true;
+  bool off_road = false;
   const bool at_destination = a.on_route && a.route_pos + 1 == static_cast<int>(route.size());
   const Road& here = net.road(std::max(a.road, 0));
   const double success_s =
       here.success_s >= 0 ? here.success_s : here.lanes[std::max(a.lane, 0)].length() - 5.0;
   if (at_destination && a.coord.s >= success_s) {
     t = Termination::kSuccess;
-  } else if (const bool off_road = a.road < 0 || touches_continuous_line(a);
-             off_road || left_toll_early) {
+  } else if (off_road = a.road < 0 || touches_continuous_line(a); off_road || broke_rule) {
     t = Termination::kOutOfRoad;
-    // MetaDrive's Tollgate ends an agent that left the booth block early without a penalty.
-    penalised = off_road || !config_.tollgate_metadrive_rules;
   } else if (a.crashed) {
     t = Termination::kCrash;
-    penalised = !config_.tollgate_metadrive_rules || a.hit_vehicle;  // a booth: no penalty
   } else if (a.age >= config_.max_agent_steps) {
     t = Termination::kMaxStep;
   }
   a.termination = t;
+  const bool penalised = t == Termination::kNone || rules_->penalised(a, t, off_road);
   // Reference lane: the current lane if it is on the route's current road, else lane 0 of it.
   const Road& road = net.road(a.current_route_road());
   const Lane& ref = a.on_route ? road.lanes[a.lane] : road.lanes[0];
@@ -455,10 +419,7 @@ void Scene::compute_reward_and_termination(AgentState& a) {
       a.reward = static_cast<float>(-rc.out_of_road_penalty);
       break;
     default:
-      if (a.in_toll_block && a.speed_kmh > spec_.toll.speed_limit_kmh) {
-        a.reward = static_cast<float>(-spec_.toll.overspeed_weight * a.speed_kmh /
-                                      physics_->params().max_speed_kmh);
-      } else {
+      if (!rules_->dense_reward(a, physics_->params().max_speed_kmh, a.reward)) {
         a.reward =
             static_cast<float>(rc.progress_weight * (s_now - s_last) +
                                rc.speed_weight * a.speed_kmh / physics_->params().max_speed_kmh);
@@ -486,18 +447,12 @@ bool Scene::slot_free(const SpawnSlot& slot) const {
 }
 
 bool Scene::spawnable(const SpawnSlot& slot) const {
-  if (slot.index != 0 || !slot_free(slot)) return false;
-  // A space that an entrance agent is heading for is not spawned into.
-  const int space = network_->road(slot.road).parking_space;
-  return space < 0 || space_taken_by_[space] < 0;
+  return slot.index == 0 && slot_free(slot) && rules_->may_respawn(*network_, slot);
 }
 
 void Scene::adopt_respawned(int road) {
   ++respawns_by_road_[road];
-  if (config_.tollgate_metadrive_rules) {
-    agents_.back().shares_toll_counter = true;
-    shared_toll_steps_ = 0;
-  }
+  rules_->on_respawn(agents_.back());
   if (!agents_.back().rule_based)
     result_agent_index_.push_back(static_cast<int>(agents_.size()) - 1);
 }

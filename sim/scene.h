@@ -8,11 +8,13 @@
 
 #include "common/random.h"
 #include "sim/agent_state.h"
+#include "sim/background_traffic.h"
 #include "sim/lidar.h"
 #include "sim/line_detector.h"
 #include "sim/physics_world.h"
 #include "sim/scene_catalog.h"
 #include "sim/scene_config.h"
+#include "sim/scene_rules.h"
 
 namespace copo::sim {
 
@@ -73,8 +75,6 @@ struct PopulationCounts {
   }
 };
 
-class IdmDriver;
-
 // Wall-clock seconds spent in step(), split by phase (for benchmarks).
 struct SceneTimings {
   double physics_s = 0;  // Bullet substeps and contact scan
@@ -83,8 +83,9 @@ struct SceneTimings {
 
 class Scene {
  public:
-  // Resolves and validates the config (throws ConfigError naming the field).
-  explicit Scene(const SceneConfig& config);
+  // Resolves and validates the config (throws ConfigError naming the field). `traffic` drives
+  // the rule-based vehicles of mixed populations; without one, the IDM driver does.
+  explicit Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traffic = nullptr);
   // Scenes constructed in this process so far (a learner must build none: tests check it).
   static long constructed();
   ~Scene();
@@ -101,11 +102,11 @@ class Scene {
   const StepResult& last() const { return result_; }
   int obs_dim() const { return obs_dim_; }
   // Index of the first lidar value in an observation.
-  int lidar_offset() const {
-    return obs_dim_ - lidar_.num_rays() - (spec_.observation.toll_flags ? 2 : 0);
-  }
+  int lidar_offset() const { return obs_dim_ - lidar_.num_rays() - spec_.observation.rule_values; }
   const SceneConfig& config() const { return config_; }
   const SceneSpec& spec() const { return spec_; }
+  // The scene plug-in's rule hooks and their state for this episode.
+  const SceneRules& rules() const { return *rules_; }
   const RoadNetwork& network() const { return *network_; }
   int episode_step() const { return episode_step_; }
   bool episode_done() const { return result_.episode_done; }
@@ -120,8 +121,6 @@ class Scene {
   const AgentState* agent(AgentId id) const;
   // Every vehicle body in the world (for pictures).
   void vehicles(std::vector<VehicleView>& out) const;
-  // Parking Lot: the agent whose destination is space k (0-based), or -1 when it is free.
-  AgentId parking_space_holder(int space) const { return space_taken_by_.at(space); }
   // Total agents spawned in this episode (ids are 0 .. spawned-1).
   int agents_spawned() const { return next_id_; }
   // Vehicles respawned on each road (by road id) in this episode, after the reset's initial
@@ -170,22 +169,21 @@ class Scene {
   AgentId next_id_ = 0;
   std::vector<int> respawns_by_road_;
   std::vector<const SpawnSlot*> free_slots_;  // respawn()'s buffer (no allocation per step)
-  int shared_toll_steps_ = 0;  // tollgate_metadrive_rules: the respawned agents' shared counter
-  std::vector<AgentState> agents_;  // in spawn order; alive and obstacle agents
-  std::vector<int> id_to_index_;    // agent id -> index in agents_, -1 when gone
+  std::vector<AgentState> agents_;            // in spawn order; alive and obstacle agents
+  std::vector<int> id_to_index_;              // agent id -> index in agents_, -1 when gone
   std::vector<Obstacle> obstacles_;
   std::vector<int> obstacle_of_agent_;  // index in agents_ -> index in obstacles_ (or -1)
   std::vector<Vec2> road_checkpoint_;   // road centre at the end of each road
   std::vector<float> obs_buffer_;
   std::vector<int> result_agent_index_;
-  std::vector<Action> pending_;          // this step's action per index in agents_
-  std::vector<int> vehicle_to_agent_;    // physics handle -> index in agents_
-  std::vector<AgentId> space_taken_by_;  // Parking Lot: the agent heading for each space
+  std::vector<Action> pending_;        // this step's action per index in agents_
+  std::vector<int> vehicle_to_agent_;  // physics handle -> index in agents_
   std::vector<int> candidates_;
   StepResult result_;
   SceneTimings timings_;
   PopulationCounts counts_[2];
-  std::unique_ptr<IdmDriver> idm_;  // drives the rule-based vehicles
+  std::unique_ptr<SceneRules> rules_;
+  std::unique_ptr<BackgroundTraffic> traffic_;  // drives the rule-based vehicles
 };
 
 }  // namespace copo::sim

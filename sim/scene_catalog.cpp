@@ -1,74 +1,70 @@
 #include "sim/scene_catalog.h"
 
+#include <algorithm>
+#include <map>
 #include <mutex>
+#include <stdexcept>
 
 #include "common/config/config_error.h"
 
 namespace copo::sim {
+namespace {
 
-const std::vector<std::string>& scene_names() {
-  static const std::vector<std::string> kNames = {"roundabout", "intersection", "tollgate",
-                                                  "bottleneck", "parking_lot"};
-  return kNames;
+struct Registry {
+  std::mutex mu;
+  std::map<std::string, SceneSpec> specs;  // networks filled in on first use
+};
+
+// Constructed on first use, so that registrations from any translation unit's static
+// initialisers find it.
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace
+
+SceneRegistration::SceneRegistration(SceneSpec spec) {
+  if (spec.name.empty() || !spec.build_network)
+    throw std::logic_error("scene registration without a name or a network builder");
+  if (spec.observation.dim(72) != spec.observation_size)
+    throw std::logic_error("scene " + spec.name + ": its observation layout gives " +
+                           std::to_string(spec.observation.dim(72)) +
+                           " values at 72 lidar rays, not the registered " +
+                           std::to_string(spec.observation_size));
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mu);
+  const std::string name = spec.name;
+  if (!r.specs.emplace(name, std::move(spec)).second)
+    throw std::logic_error("scene " + name + " registered twice");
+}
+
+std::vector<std::string> scene_names() {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mu);
+  std::vector<const SceneSpec*> specs;
+  for (const auto& [name, spec] : r.specs) specs.push_back(&spec);
+  std::stable_sort(specs.begin(), specs.end(),
+                   [](const SceneSpec* a, const SceneSpec* b) { return a->order < b->order; });
+  std::vector<std::string> names;
+  for (const SceneSpec* s : specs) names.push_back(s->name);
+  return names;
 }
 
 SceneSpec scene_spec(const std::string& name) {
-  // Networks are immutable, so one shared copy per kind serves every scene instance.
-  static std::mutex mu;
-  static std::shared_ptr<const RoadNetwork> roundabout, intersection, tollgate, bottleneck, parking;
-  std::lock_guard<std::mutex> lock(mu);
-  SceneSpec spec;
-  spec.name = name;
-  if (name == "roundabout") {
-    if (!roundabout) roundabout = build_roundabout();
-    spec.default_agents = 40;
-    spec.network = roundabout;
-    return spec;
-  }
-  if (name == "intersection") {
-    if (!intersection) intersection = build_intersection();
-    spec.default_agents = 30;
-    spec.network = intersection;
-    return spec;
-  }
-  if (name == "bottleneck") {
-    if (!bottleneck) bottleneck = build_bottleneck();
-    spec.default_agents = 20;
-    spec.network = bottleneck;
-    spec.observation.side_rays = 4;
-    spec.observation.side_range = 50.0;
-    spec.observation.lane_line_rays = 4;
-    spec.observation.lane_line_range = 20.0;
-    return spec;
-  }
-  if (name == "parking_lot") {
-    if (!parking) parking = build_parking_lot();
-    spec.default_agents = 10;
-    spec.network = parking;
-    // Out of road: off every lane, the yellow line or the sidewalk; the white lines of the
-    // aisle and the spaces are crossed on the way in and out.
-    spec.white_line_out_of_road = false;
-    spec.allow_reverse = true;
-    return spec;
-  }
-  if (name == "tollgate") {
-    if (!tollgate) tollgate = build_tollgate();
-    spec.default_agents = 40;
-    spec.network = tollgate;
-    spec.lidar_range = 20.0;
-    spec.observation.side_rays = 72;
-    spec.observation.side_range = 20.0;
-    spec.observation.lane_line_rays = 4;
-    spec.observation.lane_line_range = 20.0;
-    spec.observation.navigation = false;
-    spec.observation.toll_flags = true;
-    // Out of road in the Tollgate is the sidewalk or the yellow line; the continuous white
-    // lines of the toll block only keep vehicles in their lanes.
-    spec.white_line_out_of_road = false;
-    spec.speed_reward_weight = 0.0;
-    spec.toll.enabled = true;
-    spec.static_boxes = tollgate_booths(*tollgate);
-    return spec;
+  Registry& r = registry();
+  {
+    std::lock_guard<std::mutex> lock(r.mu);
+    const auto it = r.specs.find(name);
+    if (it != r.specs.end()) {
+      // Networks are immutable, so one shared copy per kind serves every scene instance.
+      SceneSpec& spec = it->second;
+      if (!spec.network) {
+        spec.network = spec.build_network();
+        if (spec.build_static_boxes) spec.static_boxes = spec.build_static_boxes(*spec.network);
+      }
+      return spec;
+    }
   }
   std::string known;
   for (const auto& n : scene_names()) known += (known.empty() ? "" : ", ") + n;

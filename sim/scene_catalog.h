@@ -1,13 +1,18 @@
 #pragma once
-// The catalogue of scenes by name: each entry is an immutable road network plus the scene's
-// defaults (agent count, lidar range). Networks are built once and shared.
+// The catalogue of scenes by name. Each scene is a plug-in (one file in sim/scenes/) that
+// registers itself: its road network builder, its defaults, its observation layout and its rule
+// hooks. Networks are immutable, built once and shared.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "sim/road_network.h"
+#include "sim/scene_rules.h"
 
 namespace copo::sim {
+
+struct SceneConfig;
 
 // Which values make up a scene's observation (sim.md section 3). The default is 91 values:
 // 2 road-edge distances, 6 ego values, the lateral position, 10 navigation values, the lidar.
@@ -17,10 +22,10 @@ struct ObservationLayout {
   int lane_line_rays = 0;  // > 0: a lane-line detector replaces the lateral position
   double lane_line_range = 0.0;
   bool navigation = true;
-  bool toll_flags = false;  // [inside the toll block, waited long enough]
+  int rule_values = 0;  // written by the scene's rules after the lidar (Tollgate: 2 flags)
   int dim(int lidar_rays) const {
     return (side_rays > 0 ? side_rays : 2) + 6 + (lane_line_rays > 0 ? lane_line_rays : 1) +
-           (navigation ? 10 : 0) + lidar_rays + (toll_flags ? 2 : 0);
+           (navigation ? 10 : 0) + lidar_rays + rule_values;
   }
 };
 
@@ -29,60 +34,40 @@ struct StaticBox {
   double x = 0, y = 0, heading = 0, length = 0, width = 0, height = 0;
 };
 
-struct TollRules {
-  bool enabled = false;
-  int wait_steps = 30;           // leaving the block earlier is out of road
-  double speed_limit_kmh = 3.0;  // above it inside the block the dense reward is a penalty
-  double overspeed_weight = 0.5;
-};
-
+// What a scene plug-in registers: its road network builder, its spec and its rule hooks.
 struct SceneSpec {
   std::string name;
+  int order = 0;  // position in scene_names() (the paper's order)
   int default_agents = 0;
   double lidar_range = 40.0;
-  std::shared_ptr<const RoadNetwork> network;
   ObservationLayout observation;
-  bool white_line_out_of_road = true;  // touching a continuous white line ends the agent
-  double speed_reward_weight = 0.1;    // default of reward.speed_weight
-  TollRules toll;
-  bool allow_reverse = false;  // Parking Lot: negative throttle drives backwards
+  int observation_size = 0;  // the documented size at 72 lidar rays; checked at registration
+  bool white_line_out_of_road = true;    // touching a continuous white line ends the agent
+  double speed_reward_weight = 0.1;      // default of reward.speed_weight
+  bool allow_reverse = false;            // Parking Lot: negative throttle drives backwards
+  bool metadrive_rules_variant = false;  // accepts tollgate_metadrive_rules
+  // Filled in by scene_spec(): the network is built once, on first use, and shared.
+  std::shared_ptr<const RoadNetwork> network;
   std::vector<StaticBox> static_boxes;
+  // Set by the plug-in.
+  std::function<std::shared_ptr<const RoadNetwork>()> build_network;
+  std::function<std::vector<StaticBox>(const RoadNetwork&)> build_static_boxes;  // optional
+  // The scene's rule hooks for one Scene instance; empty: the generic rules.
+  std::function<std::unique_ptr<SceneRules>(const SceneConfig&)> make_rules;
 };
 
-// Names accepted by scene_spec().
 inline constexpr double kLaneWidth = 3.5;
 
-const std::vector<std::string>& scene_names();
+// Registers a scene plug-in; a scene file defines one static SceneRegistration. Throws
+// std::logic_error on a duplicate name or a layout that disagrees with observation_size.
+struct SceneRegistration {
+  explicit SceneRegistration(SceneSpec spec);
+};
+
+// The registered names, in their order.
+std::vector<std::string> scene_names();
 
 // Throws ConfigError on field "scene" for an unknown name.
 SceneSpec scene_spec(const std::string& name);
-
-std::shared_ptr<const RoadNetwork> build_roundabout();
-std::shared_ptr<const RoadNetwork> build_intersection();
-std::shared_ptr<const RoadNetwork> build_bottleneck();
-std::shared_ptr<const RoadNetwork> build_tollgate();
-std::shared_ptr<const RoadNetwork> build_parking_lot();
-std::vector<StaticBox> tollgate_booths(const RoadNetwork& tollgate);
-
-// Builds one direction of a straight multi-lane corridor along x, section by section, for the
-// Bottleneck and the Tollgate. Lane k sits at lateral slot k (0 next to the centre line
-// y = -1.75; forward traffic below it, the opposite direction above); a section may move each
-// lane from one slot to another (fans).
-class CorridorBuilder {
- public:
-  CorridorBuilder(RoadNetwork& net, int direction, const std::string& prefix)
-      : net_(net), dir_(direction), prefix_(prefix) {}
-  // Adds a road from x = x0 to x = x1 whose lane k runs from slot start_slot[k] to slot
-  // end_slot[k], and connects it after the previous section.
-  int section(const std::string& name, double x0, double x1, const std::vector<double>& start_slot,
-              const std::vector<double>& end_slot, LineType left, LineType between, LineType right);
-
- private:
-  Vec2 point(double x, double slot) const;
-  RoadNetwork& net_;
-  int dir_;
-  std::string prefix_;
-  int last_ = -1;
-};
 
 }  // namespace copo::sim

@@ -44,7 +44,7 @@ SceneConfig resolve_scene_config(const SceneConfig& in) {
           "must be positive (got " + std::to_string(c.max_agent_steps) + ")");
   require(c.respawn_rule == "fill_in_order" || c.respawn_rule == "one_random", "respawn_rule",
           "must be fill_in_order or one_random, got '" + c.respawn_rule + "'");
-  require(!c.tollgate_metadrive_rules || c.scene == "tollgate", "tollgate_metadrive_rules",
+  require(!c.tollgate_metadrive_rules || spec.metadrive_rules_variant, "tollgate_metadrive_rules",
           "applies to the tollgate only (this scene is " + c.scene + ")");
   require(c.delay_done >= 0, "delay_done",
           "must be zero or positive (got " + std::to_string(c.delay_done) + ")");

@@ -98,14 +98,9 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
   lidar_.scan(a.x, a.y, a.heading, obstacles_, self_obstacle, o);
   o += lidar_.num_rays();
 
-  if (layout.toll_flags) {
-    *o++ = a.in_toll_block ? 1.0f : 0.0f;
-    if (config_.tollgate_metadrive_rules) {
-      const int counter = a.shares_toll_counter ? shared_toll_steps_ : a.toll_steps;
-      *o++ = a.in_toll_block && counter > spec_.toll.wait_steps ? 1.0f : 0.0f;
-    } else {
-      *o++ = a.toll_steps >= spec_.toll.wait_steps ? 1.0f : 0.0f;
-    }
+  if (layout.rule_values > 0) {
+    rules_->write_observation(a, o);
+    o += layout.rule_values;
   }
 }
 

@@ -8,6 +8,7 @@ add_executable(copo_sim_tests
   corridor_scenes_test.cpp
   parking_lot_test.cpp
   idm_driver_test.cpp
+  scene_plugin_test.cpp
   config_test.cpp
   random_test.cpp
 )

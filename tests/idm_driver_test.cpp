@@ -5,6 +5,7 @@
 
 #include "common/config/config_error.h"
 #include "sim/scene.h"
+#include "sim/scenes/tollgate.h"
 #include "test_util.h"
 
 namespace copo::sim {
@@ -24,8 +25,7 @@ TEST_P(IdmAlone, ReachesEveryDestinationFromEverySpawnLane) {
     for (int lane = 0; lane < static_cast<int>(sr.lanes.size()); ++lane) {
       for (int dest : net.reachable_destinations(spawn_road)) {
         // Entrance agents of the Parking Lot park; space agents leave (the scene's own rule).
-        if (net.num_parking_spaces() > 0 && (sr.parking_space >= 0) == net.road(dest).parking_entry)
-          continue;
+        if (net.num_zone_entries() > 0 && (sr.zone >= 0) == net.road(dest).zone_entry) continue;
         // A car cannot follow the intersection's inner U-turn lane (radius 1.75 m).
         if (GetParam() == "intersection" && lane == 0 && net.road(dest).arm == sr.arm) continue;
         ManualSpawn spawn{spawn_road, lane, 4.0, 0.0, 0.0, 0.0, dest};
@@ -100,8 +100,8 @@ TEST(IdmDriver, TakesAnOpenGateAndWaits) {
       for (const auto& a : scene.step(acts).agents) {
         if (a.done) end = &a;
       }
-      if (const AgentState* st = scene.agent(0))
-        max_toll_steps = std::max(max_toll_steps, st->toll_steps);
+      max_toll_steps = std::max(max_toll_steps,
+                                dynamic_cast<const TollgateRules&>(scene.rules()).steps_inside(0));
     }
     ASSERT_NE(end, nullptr);
     EXPECT_EQ(end->info.termination, Termination::kSuccess)

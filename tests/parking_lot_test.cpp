@@ -1,4 +1,6 @@
 // Parking Lot rules: space assignment, parking success, reverse driving.
+#include "sim/scenes/parking_lot.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
@@ -11,6 +13,10 @@
 namespace copo::sim {
 namespace {
 
+const ParkingLotRules& parking_rules(const Scene& scene) {
+  return dynamic_cast<const ParkingLotRules&>(scene.rules());
+}
+
 SceneConfig parking(bool respawn = true) {
   SceneConfig c;
   c.scene = "parking_lot";
@@ -21,13 +27,13 @@ SceneConfig parking(bool respawn = true) {
 TEST(ParkingLot, LayoutAndSpawnPoints) {
   Scene scene(parking());
   const RoadNetwork& net = scene.network();
-  EXPECT_EQ(net.num_parking_spaces(), 8);
+  EXPECT_EQ(net.num_zone_entries(), 8);
   EXPECT_EQ(net.spawn_capacity(), 11);  // 3 entrances + 8 spaces
   EXPECT_EQ(scene.config().num_agents, 10);
   EXPECT_EQ(scene.obs_dim(), 91);
   // Space 1 is on the -y side at x = 24, space 5 on the +y side at the same x.
-  const Lane& s1 = net.road(net.parking_entry_road(0)).lanes[0];
-  const Lane& s5 = net.road(net.parking_entry_road(4)).lanes[0];
+  const Lane& s1 = net.road(net.zone_entry_road(0)).lanes[0];
+  const Lane& s5 = net.road(net.zone_entry_road(4)).lanes[0];
   EXPECT_NEAR(s1.start().x, 24.0, 1e-9);
   EXPECT_LT(s1.end().y, s1.start().y);
   EXPECT_NEAR(s5.start().x, 24.0, 1e-9);
@@ -35,9 +41,9 @@ TEST(ParkingLot, LayoutAndSpawnPoints) {
   EXPECT_NEAR(s1.length(), 8.0, 1e-9);
   // Every space can be reached from every entrance and left towards every exit.
   for (int e : net.spawn_roads()) {
-    const bool is_space = net.road(e).parking_space >= 0;
+    const bool is_space = net.road(e).zone >= 0;
     int spaces = 0, exits = 0;
-    for (int d : net.reachable_destinations(e)) (net.road(d).parking_entry ? spaces : exits)++;
+    for (int d : net.reachable_destinations(e)) (net.road(d).zone_entry ? spaces : exits)++;
     // No U-turns: an entrance reaches the other two exits, a space all three.
     EXPECT_EQ(exits, is_space ? 3 : 2) << net.road(e).name;
     if (!is_space) {
@@ -68,19 +74,19 @@ TEST(ParkingLot, SpaceNeverAssignedTwice) {
       if (!st || !st->alive()) continue;
       const Road& dest = net.road(st->destination);
       const Road& origin = net.road((*st->route)[0]);
-      if (origin.parking_space >= 0) {
-        EXPECT_FALSE(dest.parking_entry) << "space agent sent to a space";
+      if (origin.zone >= 0) {
+        EXPECT_FALSE(dest.zone_entry) << "space agent sent to a space";
       } else {
-        EXPECT_TRUE(dest.parking_entry) << "entrance agent sent to an exit";
+        EXPECT_TRUE(dest.zone_entry) << "entrance agent sent to an exit";
       }
-      if (dest.parking_entry) {
-        targets.insert(dest.parking_space);
-        EXPECT_EQ(scene.parking_space_holder(dest.parking_space), a.id);
+      if (dest.zone_entry) {
+        targets.insert(dest.zone);
+        EXPECT_EQ(parking_rules(scene).holder(dest.zone), a.id);
       }
     }
     for (int k = 0; k < 8; ++k) {
       ASSERT_LE(targets.count(k), 1u) << "space " << k + 1 << " assigned twice";
-      const AgentId holder = scene.parking_space_holder(k);
+      const AgentId holder = parking_rules(scene).holder(k);
       if (holder >= 0) {
         const AgentState* st = scene.agent(holder);
         ASSERT_NE(st, nullptr) << "space " << k + 1 << " held by an agent that is gone";
@@ -98,9 +104,9 @@ TEST(ParkingLot, SuccessfulParkerFreesItsSpace) {
   const int west_in = test::find_road(net, "west_in");
   RouteFollower follower(12.0);
   for (int k : {0, 3, 5, 7}) {
-    ManualSpawn spawn{west_in, 0, 4.0, 0.0, 0.0, 0.0, net.parking_entry_road(k)};
+    ManualSpawn spawn{west_in, 0, 4.0, 0.0, 0.0, 0.0, net.zone_entry_road(k)};
     scene.reset(1, {&spawn, 1});
-    EXPECT_EQ(scene.parking_space_holder(k), 0);
+    EXPECT_EQ(parking_rules(scene).holder(k), 0);
     const auto end = test::drive_until_done(
         scene, 0, 600,
         [&](const Scene& s, std::vector<AgentAction>& a) { follower.act_all(s, a); });
@@ -108,7 +114,7 @@ TEST(ParkingLot, SuccessfulParkerFreesItsSpace) {
     EXPECT_EQ(end->info.termination, Termination::kSuccess)
         << "space " << k + 1 << ": " << termination_name(end->info.termination);
     EXPECT_EQ(end->reward, 10.0f);
-    EXPECT_EQ(scene.parking_space_holder(k), -1);
+    EXPECT_EQ(parking_rules(scene).holder(k), -1);
   }
 }
 

@@ -98,7 +98,7 @@ TEST_P(NetworkTest, RoutesAreValidAndShortest) {
 INSTANTIATE_TEST_SUITE_P(Scenes, NetworkTest, ::testing::Values("roundabout", "intersection"));
 
 TEST(Roundabout, GeometryMatchesSpec) {
-  auto net = build_roundabout();
+  auto net = scene_spec("roundabout").network;
   // The ring's centre: the entry arcs of opposite arms are symmetric about (105.43, -1.75).
   const Road& west_entry = net->road(test::find_road(*net, "west_entry"));
   const Road& east_entry = net->road(test::find_road(*net, "east_entry"));
@@ -128,7 +128,7 @@ TEST(Roundabout, GeometryMatchesSpec) {
 }
 
 TEST(Intersection, GeometryMatchesSpec) {
-  auto net = build_intersection();
+  auto net = scene_spec("intersection").network;
   const Road& right = net->road(test::find_road(*net, "west_right"));
   const Road& left = net->road(test::find_road(*net, "west_left"));
   const Road& uturn = net->road(test::find_road(*net, "west_uturn"));

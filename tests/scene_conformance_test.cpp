@@ -67,13 +67,9 @@ TEST_P(SceneConformance, ResetSpawnsExactlyNumAgents) {
 // Observation size and bounds, and no NaN/Inf anywhere, over 1000 random-action steps.
 TEST_P(SceneConformance, ObservationsBoundedAndFinite) {
   Scene scene(config());
-  const std::map<std::string, int> expected_dim = {{"roundabout", 91},
-                                                   {"intersection", 91},
-                                                   {"tollgate", 156},
-                                                   {"bottleneck", 96},
-                                                   {"parking_lot", 91}};
-  ASSERT_TRUE(expected_dim.count(scene_name()));
-  const int dim = expected_dim.at(scene_name());
+  // The registered size is the documented one at 72 lidar rays (registration checks the layout
+  // against it); the scene must produce rows of exactly that size.
+  const int dim = scene_spec(scene_name()).observation_size + scene.config().lidar_rays - 72;
   EXPECT_EQ(scene.obs_dim(), dim);
   Rng rng(5);
   std::vector<AgentAction> actions;
@@ -346,8 +342,11 @@ TEST_P(SceneConformance, NeighbourQueryMatchesBruteForce) {
 }
 
 std::vector<std::string> scene_variants() {
-  std::vector<std::string> v = scene_names();
-  v.push_back("tollgate+metadrive_rules");
+  std::vector<std::string> v;
+  for (const std::string& name : scene_names()) {
+    v.push_back(name);
+    if (scene_spec(name).metadrive_rules_variant) v.push_back(name + "+metadrive_rules");
+  }
   return v;
 }
 

@@ -3,10 +3,11 @@
 // other scenes: forward traffic along +x below the centre line y = -1.75; the opposite
 // direction meets the same sections in reverse (the layout is symmetric about x = 90).
 #include "sim/scene_catalog.h"
+#include "sim/scenes/corridor.h"
 
 namespace copo::sim {
 
-std::shared_ptr<const RoadNetwork> build_bottleneck() {
+static std::shared_ptr<const RoadNetwork> build_bottleneck() {
   auto net = std::make_shared<RoadNetwork>("bottleneck");
   const auto Y = LineType::kContinuousYellow;
   const auto W = LineType::kContinuousWhite;
@@ -27,5 +28,25 @@ std::shared_ptr<const RoadNetwork> build_bottleneck() {
   net->finalize();
   return net;
 }
+
+namespace {
+
+SceneSpec bottleneck_spec() {
+  SceneSpec spec;
+  spec.name = "bottleneck";
+  spec.order = 3;
+  spec.default_agents = 20;
+  spec.observation.side_rays = 4;
+  spec.observation.side_range = 50.0;
+  spec.observation.lane_line_rays = 4;
+  spec.observation.lane_line_range = 20.0;
+  spec.observation_size = 96;
+  spec.build_network = build_bottleneck;
+  return spec;
+}
+
+const SceneRegistration kRegistration(bottleneck_spec());
+
+}  // namespace
 
 }  // namespace copo::sim

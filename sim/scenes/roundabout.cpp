@@ -31,7 +31,7 @@ Vec2 ring_centre(Pose entry_end, Pose next_entry_end) {
 
 }  // namespace
 
-std::shared_ptr<const RoadNetwork> build_roundabout() {
+static std::shared_ptr<const RoadNetwork> build_roundabout() {
   const double w = kLaneWidth;
   const auto W = LineType::kContinuousWhite;
   const auto Y = LineType::kContinuousYellow;
@@ -108,5 +108,21 @@ std::shared_ptr<const RoadNetwork> build_roundabout() {
   net->finalize();
   return net;
 }
+
+namespace {
+
+SceneSpec roundabout_spec() {
+  SceneSpec spec;
+  spec.name = "roundabout";
+  spec.order = 0;
+  spec.default_agents = 40;
+  spec.observation_size = 91;
+  spec.build_network = build_roundabout;
+  return spec;
+}
+
+const SceneRegistration kRegistration(roundabout_spec());
+
+}  // namespace
 
 }  // namespace copo::sim

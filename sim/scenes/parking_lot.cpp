@@ -4,9 +4,13 @@
 // reached from the near aisle lane by a 90-degree arc of radius 4 and from the far lane by the
 // same arc plus a 3.5 m straight across the near lane; leaving works the same way in reverse.
 // The aisle lanes are cut into segments at every point where such an arc joins them.
+#include "sim/scenes/parking_lot.h"
+
 #include <algorithm>
 #include <array>
 #include <map>
+#include <stdexcept>
+#include <string>
 
 #include "sim/scene_catalog.h"
 
@@ -20,7 +24,7 @@ constexpr double kSpaceLength = 8.0;
 
 }  // namespace
 
-std::shared_ptr<const RoadNetwork> build_parking_lot() {
+static std::shared_ptr<const RoadNetwork> build_parking_lot() {
   auto net = std::make_shared<RoadNetwork>("parking_lot");
   const double w = kLaneWidth;
   const auto Y = LineType::kContinuousYellow;
@@ -86,14 +90,14 @@ std::shared_ptr<const RoadNetwork> build_parking_lot() {
     in.name = name + "_in";
     in.lanes = straight({x, y_mouth}, {x, y_back});
     set_lines(in.lanes, W, N, W);
-    in.parking_space = k;
-    in.parking_entry = true;
+    in.zone = k;
+    in.zone_entry = true;
     in.destination = true;
     in.success_s = 3.0;  // parked once at least 3 m into the space
     out.name = name + "_out";
     out.lanes = straight({x, y_back}, {x, y_mouth});
     set_lines(out.lanes, W, N, W);
-    out.parking_space = k;
+    out.zone = k;
     out.spawn = true;
     out.single_spawn_slot = true;
     const int in_id = net->add_road(std::move(in));
@@ -193,5 +197,64 @@ std::shared_ptr<const RoadNetwork> build_parking_lot() {
   net->finalize();
   return net;
 }
+
+void ParkingLotRules::reset(const RoadNetwork& net) { holder_.assign(net.num_zone_entries(), -1); }
+
+bool ParkingLotRules::spawns_first(const RoadNetwork& net, const SpawnSlot& slot) const {
+  return net.road(slot.road).zone >= 0;
+}
+
+void ParkingLotRules::destinations(const RoadNetwork& net, int road,
+                                   std::vector<int>& out) const {
+  out.clear();
+  const bool from_space = net.road(road).zone >= 0;
+  for (int d : net.reachable_destinations(road)) {
+    const Road& r = net.road(d);
+    // From a space: any exit. From an entrance: a space that nobody else is heading for.
+    if (from_space ? !r.zone_entry : r.zone_entry && holder_[r.zone] < 0) out.push_back(d);
+  }
+}
+
+void ParkingLotRules::on_destination(const RoadNetwork& net, int destination, AgentId id) {
+  const Road& r = net.road(destination);
+  if (!r.zone_entry) return;
+  if (holder_[r.zone] >= 0)
+    throw std::invalid_argument("parking space " + std::to_string(r.zone + 1) +
+                                " is already the destination of agent " +
+                                std::to_string(holder_[r.zone]));
+  holder_[r.zone] = id;
+}
+
+bool ParkingLotRules::may_respawn(const RoadNetwork& net, const SpawnSlot& slot) const {
+  // A space that an entrance agent is heading for is not spawned into.
+  const int space = net.road(slot.road).zone;
+  return space < 0 || holder_[space] < 0;
+}
+
+void ParkingLotRules::on_end(const RoadNetwork& net, const AgentState& agent) {
+  const Road& dest = net.road(agent.destination);
+  if (dest.zone_entry && holder_[dest.zone] == agent.id) holder_[dest.zone] = -1;
+}
+
+namespace {
+
+SceneSpec parking_lot_spec() {
+  SceneSpec spec;
+  spec.name = "parking_lot";
+  spec.order = 4;
+  spec.default_agents = 10;
+  spec.observation_size = 91;
+  // Out of road: off every lane, the yellow line or the sidewalk; the white lines of the
+  // aisle and the spaces are crossed on the way in and out.
+  spec.white_line_out_of_road = false;
+  spec.allow_reverse = true;
+  spec.build_network = build_parking_lot;
+  spec.make_rules = [](const SceneConfig&) { return std::make_unique<ParkingLotRules>(); };
+  return spec;
+}
+
+const SceneRegistration kRegistration(parking_lot_spec());
+
+}  // namespace
 
 }  // namespace copo::sim

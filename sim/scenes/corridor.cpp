@@ -1,4 +1,6 @@
 // Straight corridors along x for the Bottleneck and the Tollgate, built section by section.
+#include "sim/scenes/corridor.h"
+
 #include "sim/scene_catalog.h"
 
 namespace copo::sim {

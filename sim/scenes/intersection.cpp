@@ -9,7 +9,7 @@
 
 namespace copo::sim {
 
-std::shared_ptr<const RoadNetwork> build_intersection() {
+static std::shared_ptr<const RoadNetwork> build_intersection() {
   const double w = kLaneWidth;
   const double arm_length = 60.0;
   const double box = 30.5;
@@ -82,5 +82,21 @@ std::shared_ptr<const RoadNetwork> build_intersection() {
   net->finalize();
   return net;
 }
+
+namespace {
+
+SceneSpec intersection_spec() {
+  SceneSpec spec;
+  spec.name = "intersection";
+  spec.order = 1;
+  spec.default_agents = 30;
+  spec.observation_size = 91;
+  spec.build_network = build_intersection;
+  return spec;
+}
+
+const SceneRegistration kRegistration(intersection_spec());
+
+}  // namespace
 
 }  // namespace copo::sim
