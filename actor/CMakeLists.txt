@@ -4,7 +4,7 @@
 #   copo_wire     the DDS wire format of fragments and policies
 #   copo_heartbeat heartbeats and peer liveness
 add_library(copo_rl STATIC train_config.cpp experiment_config.cpp config_flags.cpp rollout.cpp
-                           sampler.cpp neighbourhood_reward.cpp evaluation.cpp)
+                           sampler.cpp neighbourhood_reward.cpp policy_driver.cpp evaluation.cpp)
 target_include_directories(copo_rl PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)
 target_link_libraries(copo_rl PUBLIC copo_common copo_sim copo_proto copo_config CLI11::CLI11

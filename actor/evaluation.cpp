@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "actor/policy_driver.h"
+
 namespace copo::learner {
 
 MeanStd mean_std(const std::vector<double>& x) {
@@ -24,88 +26,44 @@ EvaluationSummary summarise(std::vector<EpisodeOutcome> episodes) {
     for (const auto& e : s.episodes) v.push_back(f(e));
     return mean_std(v);
   };
-  s.success = over([](const EpisodeOutcome& e) { return e.success_rate(); });
-  s.crash = over([](const EpisodeOutcome& e) { return e.crash_rate(); });
-  s.out_of_road = over([](const EpisodeOutcome& e) { return e.out_of_road_rate(); });
-  s.max_step = over([](const EpisodeOutcome& e) { return e.max_step_rate(); });
+  using sim::Termination;
+  auto rate = [&](Termination t) {
+    return over([t](const EpisodeOutcome& e) { return e.ended.rate(t); });
+  };
+  s.success = rate(Termination::kSuccess);
+  s.crash = rate(Termination::kCrash);
+  s.out_of_road = rate(Termination::kOutOfRoad);
+  s.max_step = rate(Termination::kMaxStep);
   s.reward = over([](const EpisodeOutcome& e) { return e.reward_mean(); });
   s.efficiency = over([](const EpisodeOutcome& e) { return e.efficiency(); });
   s.safety = over([](const EpisodeOutcome& e) { return e.safety(); });
-  s.failures = over([](const EpisodeOutcome& e) { return double(e.crashes + e.out_of_road); });
+  s.failures = over([](const EpisodeOutcome& e) { return double(e.ended.failures()); });
   return s;
 }
 
 EpisodeOutcome run_episode(sim::Scene& scene, const TrainConfig& config,
                            const nn::Mlp<float>& policy, const LcfDistribution& lcf, uint64_t seed,
                            Rng& rng, const StepObserver& observer) {
-  const int d = scene.obs_dim();
-  const bool with_lcf = config.uses_lcf();
-  const int in = d + (with_lcf ? 1 : 0);
-  if (static_cast<int>(policy.input_size()) != in)
-    throw std::invalid_argument("evaluation: the policy takes " +
-                                std::to_string(policy.input_size()) + " inputs, the scene gives " +
-                                std::to_string(in));
+  PolicyDriver driver(config, policy, lcf, scene.obs_dim(), rng);
   EpisodeOutcome out;
-  std::unordered_map<sim::AgentId, double> u, reward;
+  std::unordered_map<sim::AgentId, double> reward;  // each agent's return so far
   auto adopt = [&](const sim::StepResult& r) {
+    out.agents_appeared += driver.adopt(r);
     for (const auto& a : r.agents)
-      if (a.spawned) {
-        u[a.id] = with_lcf ? lcf.sample(rng) : 0.0;
-        reward[a.id] = 0.0;
-        ++out.agents_appeared;
-      }
+      if (a.spawned) reward[a.id] = 0.0;
   };
   adopt(scene.reset(seed));
-  std::vector<const sim::AgentStep*> alive;
   std::vector<sim::AgentAction> actions;
-  Mat<float> x;
-  nn::Mlp<float>::Workspace ws;
   while (true) {
-    const sim::StepResult& last = scene.last();
-    alive.clear();
-    for (const auto& a : last.agents)
-      if (!a.done) alive.push_back(&a);
-    const int n = static_cast<int>(alive.size());
-    x.resize(in, n);
-    for (int c = 0; c < n; ++c) {
-      std::copy(alive[c]->obs, alive[c]->obs + d, x.col(c).data());
-      if (with_lcf) x(d, c) = static_cast<float>(LcfDistribution::feature(u.at(alive[c]->id)));
-    }
-    actions.clear();
-    if (n > 0) {
-      const auto y = policy.infer(x, ws);
-      for (int c = 0; c < n; ++c) {
-        // Stochastic actions, as sampled in training (the scene clips them).
-        const double steer = y(0, c) + std::exp(y(2, c)) * rng.normal();
-        const double throttle = y(1, c) + std::exp(y(3, c)) * rng.normal();
-        actions.push_back(
-            {alive[c]->id, {static_cast<float>(steer), static_cast<float>(throttle)}});
-      }
-    }
+    driver.act(scene.last(), actions);
     const sim::StepResult& r = scene.step(actions);
     ++out.steps;
     for (const auto& a : r.agents) {
       if (a.spawned) continue;
       reward[a.id] += a.reward;
       if (!a.done) continue;
-      ++out.agents_ended;
+      out.ended.add(a.info.termination);
       out.reward_sum += reward[a.id];
-      switch (a.info.termination) {
-        case sim::Termination::kSuccess:
-          ++out.successes;
-          break;
-        case sim::Termination::kCrash:
-          ++out.crashes;
-          break;
-        case sim::Termination::kOutOfRoad:
-          ++out.out_of_road;
-          break;
-        case sim::Termination::kMaxStep:
-          ++out.max_step;
-          break;
-        default:
-          break;
-      }
     }
     adopt(r);
     if (observer) observer(scene, r);

@@ -16,20 +16,16 @@
 namespace copo::learner {
 
 struct EpisodeOutcome {
-  long agents_ended = 0, successes = 0, crashes = 0, out_of_road = 0, max_step = 0;
+  sim::TerminationTally ended;  // the learning agents that ended
   long agents_appeared = 0;
   double reward_sum = 0;  // summed over the ended agents' lives
   int steps = 0;
-  double success_rate() const { return agents_ended ? double(successes) / agents_ended : 0.0; }
-  double crash_rate() const { return agents_ended ? double(crashes) / agents_ended : 0.0; }
-  double out_of_road_rate() const {
-    return agents_ended ? double(out_of_road) / agents_ended : 0.0;
-  }
-  double max_step_rate() const { return agents_ended ? double(max_step) / agents_ended : 0.0; }
-  double reward_mean() const { return agents_ended ? reward_sum / agents_ended : 0.0; }
+  double reward_mean() const { return ended.total() ? reward_sum / ended.total() : 0.0; }
   // The spec's definitions: (successes - crashes - out of road) / 1000, and -(failures).
-  double efficiency() const { return double(successes - crashes - out_of_road) / 1000.0; }
-  double safety() const { return -double(crashes + out_of_road); }
+  double efficiency() const {
+    return double(ended.count(sim::Termination::kSuccess) - ended.failures()) / 1000.0;
+  }
+  double safety() const { return -double(ended.failures()); }
 };
 
 struct MeanStd {

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "sim/radius_query.h"
+
 namespace copo::learner {
 
 NeighbourhoodRule parse_neighbourhood_rule(const std::string& name) {
@@ -27,17 +29,16 @@ void neighbourhood_rewards(const sim::StepResult& step, double radius, Neighbour
   candidates.clear();
   for (const auto& b : step.agents)
     if (active ? !b.done : !b.spawned) candidates.push_back(&b);
-  const double r2 = radius * radius;
   out.clear();
   for (const auto& a : step.agents) {
     if (a.spawned) continue;
     double sum = 0.0;
     int count = 0;
     if (!(active && a.done)) {
+      const sim::RadiusQuery near(a.info.x, a.info.y, radius);
       for (const auto* b : candidates) {
         if (b == &a) continue;
-        const double dx = b->info.x - a.info.x, dy = b->info.y - a.info.y;
-        if (dx * dx + dy * dy <= r2) {
+        if (near.contains(b->info.x, b->info.y)) {
           sum += b->spawned ? 0.0 : b->reward;
           ++count;
         }

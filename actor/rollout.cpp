@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "actor/neighbourhood_reward.h"
+#include "sim/radius_query.h"
 
 namespace copo::learner {
 
@@ -27,12 +28,10 @@ void RolloutCollector::critic_features(const std::vector<const sim::AgentStep*>&
   std::copy(x.col(self).data(), x.col(self).data() + obs_dim_, out);
   const sim::AgentStep& me = *alive[self];
   if (config_.critic_input() == CriticInput::kMeanField) {
-    const double r2 = config_.mean_field_radius * config_.mean_field_radius;
+    const sim::RadiusQuery near(me.info.x, me.info.y, config_.mean_field_radius);
     int count = 0;
     for (int j = 0; j < static_cast<int>(alive.size()); ++j) {
-      if (j == self) continue;
-      const double dx = alive[j]->info.x - me.info.x, dy = alive[j]->info.y - me.info.y;
-      if (dx * dx + dy * dy > r2) continue;
+      if (j == self || !near.contains(alive[j]->info.x, alive[j]->info.y)) continue;
       ++count;
       for (int k = 0; k < obs_dim_; ++k) out[obs_dim_ + k] += x(k, j);
       if (actions)
@@ -44,12 +43,11 @@ void RolloutCollector::critic_features(const std::vector<const sim::AgentStep*>&
   }
   // Concat: the nearest neighbours within the radius, nearest first, zero-padded.
   std::vector<std::pair<double, int>> near;
-  const double r2 = config_.concat_radius * config_.concat_radius;
+  const sim::RadiusQuery within(me.info.x, me.info.y, config_.concat_radius);
   for (int j = 0; j < static_cast<int>(alive.size()); ++j) {
-    if (j == self) continue;
-    const double dx = alive[j]->info.x - me.info.x, dy = alive[j]->info.y - me.info.y;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 <= r2) near.push_back({d2, j});
+    double d2 = 0.0;
+    if (j != self && within.contains(alive[j]->info.x, alive[j]->info.y, &d2))
+      near.push_back({d2, j});
   }
   std::sort(near.begin(), near.end());
   for (int n = 0; n < std::min<int>(config_.concat_neighbours, static_cast<int>(near.size()));
@@ -187,14 +185,8 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
       const Eigen::Map<const Mat<float>> out_policy(
           fast ? fast_policy_->forward(x_buf.data(), n) : policy.infer(x, ws_).data(), 4, n);
       for (int col = 0; col < n; ++col) {
-        double logp = 0.0;
-        for (int k = 0; k < 2; ++k) {
-          const double mean = out_policy(k, col), log_std = out_policy(2 + k, col);
-          const double eps = rng_.normal();
-          sampled[2 * col + k] = static_cast<float>(mean + std::exp(log_std) * eps);
-          logp += -0.5 * eps * eps - log_std - kHalfLog2Pi;
-        }
-        logps[col] = static_cast<float>(logp);
+        logps[col] = static_cast<float>(
+            sample_gaussian<double>(out_policy.col(col), 2, rng_, &sampled[2 * col]));
         actions.push_back({alive[col]->id, {sampled[2 * col], sampled[2 * col + 1]}});
       }
     }
@@ -232,8 +224,7 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
       p.reward_sum += a->reward;
       if (a->done) {
         EpisodeMetrics& m = out.metrics;
-        ++m.agents_ended;
-        ++m.by_termination[static_cast<int>(a->info.termination)];
+        m.ended.add(a->info.termination);
         m.reward_sum += p.reward_sum;
         flush(a->id, true, out, nullptr, nullptr);
       }
@@ -331,8 +322,7 @@ void concat_batches(std::span<const Batch* const> parts, Batch& out) {
     }
     out.env_steps += b->env_steps;
     EpisodeMetrics& m = out.metrics;
-    m.agents_ended += b->metrics.agents_ended;
-    for (int t = 0; t < 5; ++t) m.by_termination[t] += b->metrics.by_termination[t];
+    m.ended += b->metrics.ended;
     m.reward_sum += b->metrics.reward_sum;
     m.episodes += b->metrics.episodes;
     n0 += k;

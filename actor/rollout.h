@@ -17,6 +17,7 @@
 #include "common/rl/gaussian_policy.h"
 #include "common/rl/lcf.h"
 #include "sim/scene.h"
+#include "sim/termination_tally.h"
 
 namespace copo::learner {
 
@@ -30,13 +31,9 @@ struct Segment {
 };
 
 struct EpisodeMetrics {
-  long agents_ended = 0;
-  long by_termination[5] = {0, 0, 0, 0, 0};
+  sim::TerminationTally ended;
   double reward_sum = 0.0;  // summed over ended agents' whole lives
   long episodes = 0;
-  double rate(sim::Termination t) const {
-    return agents_ended > 0 ? double(by_termination[static_cast<int>(t)]) / agents_ended : 0.0;
-  }
 };
 
 struct Batch {

@@ -65,14 +65,12 @@ wire::TrajectoryFragment to_fragment(const Batch& b, const FragmentHeader& h) {
   }
   const EpisodeMetrics& m = b.metrics;
   wire::FragmentMetrics fm;
-  fm.agents_ended(static_cast<uint32_t>(m.agents_ended));
-  fm.successes(
-      static_cast<uint32_t>(m.by_termination[static_cast<int>(sim::Termination::kSuccess)]));
-  fm.crashes(static_cast<uint32_t>(m.by_termination[static_cast<int>(sim::Termination::kCrash)]));
-  fm.out_of_road(
-      static_cast<uint32_t>(m.by_termination[static_cast<int>(sim::Termination::kOutOfRoad)]));
-  fm.max_step(
-      static_cast<uint32_t>(m.by_termination[static_cast<int>(sim::Termination::kMaxStep)]));
+  using sim::Termination;
+  fm.agents_ended(static_cast<uint32_t>(m.ended.total()));
+  fm.successes(static_cast<uint32_t>(m.ended.count(Termination::kSuccess)));
+  fm.crashes(static_cast<uint32_t>(m.ended.count(Termination::kCrash)));
+  fm.out_of_road(static_cast<uint32_t>(m.ended.count(Termination::kOutOfRoad)));
+  fm.max_step(static_cast<uint32_t>(m.ended.count(Termination::kMaxStep)));
   fm.reward_sum(m.reward_sum);
   fm.episodes(static_cast<uint32_t>(m.episodes));
   f.metrics(fm);
@@ -160,11 +158,15 @@ Batch from_fragment(const wire::TrajectoryFragment& f) {
         Eigen::Map<Mat<float>>(boot_critic.data(), cd, static_cast<int>(boot_critic.size() / cd));
   b.position = Mat<float>::Zero(2, n);
   const auto& m = f.metrics();
-  b.metrics.agents_ended = m.agents_ended();
-  b.metrics.by_termination[static_cast<int>(sim::Termination::kSuccess)] = m.successes();
-  b.metrics.by_termination[static_cast<int>(sim::Termination::kCrash)] = m.crashes();
-  b.metrics.by_termination[static_cast<int>(sim::Termination::kOutOfRoad)] = m.out_of_road();
-  b.metrics.by_termination[static_cast<int>(sim::Termination::kMaxStep)] = m.max_step();
+  b.metrics.ended.add(sim::Termination::kSuccess, m.successes());
+  b.metrics.ended.add(sim::Termination::kCrash, m.crashes());
+  b.metrics.ended.add(sim::Termination::kOutOfRoad, m.out_of_road());
+  b.metrics.ended.add(sim::Termination::kMaxStep, m.max_step());
+  // agents_ended is redundant on the wire: a sample whose parts disagree is malformed.
+  if (b.metrics.ended.total() != static_cast<long>(m.agents_ended()))
+    throw WireError(where + "metrics.agents_ended " + std::to_string(m.agents_ended()) +
+                    " is not the sum of the terminations (" +
+                    std::to_string(b.metrics.ended.total()) + ")");
   b.metrics.reward_sum = m.reward_sum();
   b.metrics.episodes = m.episodes();
   return b;

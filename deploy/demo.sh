@@ -19,8 +19,8 @@ while [ $# -gt 0 ]; do
 done
 bash "$ROOT/deploy/build.sh"
 mkdir -p "$OUT"
-"$BUILD/sim/render/copo_render" --scene "$SCENE" --policy idm --steps 200 --out "$OUT/$SCENE.png"
-"$BUILD/sim/render/copo_render" --scene "$SCENE" --policy idm --steps 200 --trajectory \
+"$BUILD/learner/copo_render" --scene "$SCENE" --policy idm --steps 200 --out "$OUT/$SCENE.png"
+"$BUILD/learner/copo_render" --scene "$SCENE" --policy idm --steps 200 --trajectory \
   --out "$OUT/$SCENE-trajectory.png"
 "$BUILD/tests/bench/copo_sim_bench" --scene "$SCENE" --steps 2000 --json | tee "$OUT/$SCENE-bench.json"
 echo "pictures: $OUT/$SCENE.png $OUT/$SCENE-trajectory.png" >&2

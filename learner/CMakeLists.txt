@@ -27,6 +27,8 @@ target_link_libraries(copo_population_eval PUBLIC copo_learner_core copo_render_
 
 add_executable(copo_eval copo_eval_main.cpp)
 target_link_libraries(copo_eval PRIVATE copo_population_eval CLI11::CLI11)
+add_executable(copo_render copo_render_main.cpp)
+target_link_libraries(copo_render PRIVATE copo_population_eval CLI11::CLI11)
 
 add_executable(copo_export copo_export_main.cpp)
 target_link_libraries(copo_export PRIVATE copo_learner_core CLI11::CLI11)

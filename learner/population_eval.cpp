@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "actor/policy_driver.h"
 #include "learner/eval_protocols.h"
 #include "sim/render/trajectory_renderer.h"
 
@@ -235,6 +236,22 @@ void write_trajectory_figure(const TrainedPolicy& p, const EvalSettings& setting
   render::render_trajectory_png(s.network(), rec, fig.path, opt);
   std::printf("wrote %s (steps %d-%d of an evaluation episode)\n", fig.path.c_str(), rec.first_step,
               rec.first_step + static_cast<int>(rec.snapshots.size()) - 1);
+}
+
+void render_trained(const TrainedPolicy& p, const render::RenderRequest& request) {
+  if (!request.scene_name.empty() && request.scene_name != p.config.scene.scene)
+    throw std::runtime_error("the policy was trained on " + p.config.scene.scene + ", not on " +
+                             request.scene_name);
+  Rng rng(request.seed ^ 0x5eedULL);
+  const sim::SceneConfig& scene = p.config.scene;
+  const int obs_dim = sim::scene_spec(scene.scene).observation.dim(scene.lidar_rays);
+  PolicyDriver driver(p.config, p.policy, p.lcf, obs_dim, rng);
+  // Each call adopts the last result's newcomers (the reset's at t = 0), then acts.
+  render::render_session(request, &scene,
+                         [&](const sim::Scene& s, int, std::vector<sim::AgentAction>& actions) {
+                           driver.adopt(s.last());
+                           driver.act(s.last(), actions);
+                         });
 }
 
 }  // namespace copo::learner

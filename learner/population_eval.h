@@ -7,6 +7,7 @@
 
 #include "actor/evaluation.h"
 #include "learner/policy_export.h"
+#include "sim/render/render_session.h"
 
 namespace copo::learner {
 
@@ -66,5 +67,9 @@ struct TrajectoryFigure {
 // A trajectory figure from one more episode (steps at - window .. at + window).
 void write_trajectory_figure(const TrainedPolicy& p, const EvalSettings& settings,
                              const TrajectoryFigure& figure);
+
+// copo_render with a trained population driving the agents (stochastic actions and LCF draws,
+// as in evaluation, from the request's seed) in the scene it was trained on.
+void render_trained(const TrainedPolicy& p, const render::RenderRequest& request);
 
 }  // namespace copo::learner

@@ -56,11 +56,12 @@ ProgressLog::ProgressLog(const std::string& path, bool append) : path_(path) {
 void ProgressLog::row(const IterationStats& s, const ProgressExtras& x) {
   using sim::Termination;
   const auto& m = s.metrics;
-  const double reward_mean = m.agents_ended > 0 ? m.reward_sum / m.agents_ended : 0.0;
+  const long ended = m.ended.total();
+  const double reward_mean = ended > 0 ? m.reward_sum / ended : 0.0;
   const double iter_s = std::max(1e-9, s.sample_seconds + s.update_seconds);
-  out_ << s.iteration << ',' << s.env_steps << ',' << s.agent_steps << ',' << m.agents_ended << ','
-       << m.rate(Termination::kSuccess) << ',' << m.rate(Termination::kCrash) << ','
-       << m.rate(Termination::kOutOfRoad) << ',' << m.rate(Termination::kMaxStep) << ','
+  out_ << s.iteration << ',' << s.env_steps << ',' << s.agent_steps << ',' << ended << ','
+       << m.ended.rate(Termination::kSuccess) << ',' << m.ended.rate(Termination::kCrash) << ','
+       << m.ended.rate(Termination::kOutOfRoad) << ',' << m.ended.rate(Termination::kMaxStep) << ','
        << reward_mean << ',' << s.lcf_mean_deg << ',' << s.lcf_std_deg << ',' << s.mean_kl << ','
        << s.kl_coef << ',' << s.policy_loss << ',' << s.value_loss[0] << ',' << s.value_loss[1]
        << ',' << s.value_loss[2] << ',' << s.lcf_s << ',' << s.batch_agent_steps / iter_s << ','
@@ -87,7 +88,8 @@ std::string clock_text(double seconds) {
 std::string progress_line(const IterationStats& s, const ProgressExtras& x, bool distributed) {
   using sim::Termination;
   const auto& m = s.metrics;
-  const double reward_mean = m.agents_ended > 0 ? m.reward_sum / m.agents_ended : 0.0;
+  const long ended = m.ended.total();
+  const double reward_mean = ended > 0 ? m.reward_sum / ended : 0.0;
   const double eta = (x.max_env_steps - s.env_steps) / std::max(x.env_steps_per_s, 1e-9);
   char lcf[32] = "lcf      -    ";  // IPO and the other baselines have none
   if (s.has_lcf) std::snprintf(lcf, sizeof lcf, "lcf %5.1f±%4.1f°", s.lcf_mean_deg, s.lcf_std_deg);
@@ -96,8 +98,8 @@ std::string progress_line(const IterationStats& s, const ProgressExtras& x, bool
       buf, sizeof buf,
       "iter %4ld | env %8ld/%ld | success %.3f crash %.3f out %.3f (%ld ended) | reward %7.2f | "
       "%s | kl %.4f | %6.0f env steps/s",
-      s.iteration, s.env_steps, x.max_env_steps, m.rate(Termination::kSuccess),
-      m.rate(Termination::kCrash), m.rate(Termination::kOutOfRoad), m.agents_ended, reward_mean,
+      s.iteration, s.env_steps, x.max_env_steps, m.ended.rate(Termination::kSuccess),
+      m.ended.rate(Termination::kCrash), m.ended.rate(Termination::kOutOfRoad), ended, reward_mean,
       lcf, s.mean_kl, x.env_steps_per_s);
   if (distributed && n > 0 && n < static_cast<int>(sizeof buf))
     n += std::snprintf(buf + n, sizeof buf - n,

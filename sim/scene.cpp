@@ -8,6 +8,7 @@
 #include <string>
 
 #include "sim/geometry.h"
+#include "sim/radius_query.h"
 
 namespace copo::sim {
 
@@ -303,7 +304,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   // Agents that ended in this step: crashed and out-of-road ones stay as static obstacles.
   for (AgentState& a : agents_) {
     if (!a.alive() || a.termination == Termination::kNone) continue;
-    ++counts_[a.rule_based].ended[static_cast<int>(a.termination)];
+    counts_[a.rule_based].ended.add(a.termination);
     rules_->on_end(*network_, a);
     const bool stays =
         (a.termination == Termination::kCrash || a.termination == Termination::kOutOfRoad) &&
@@ -544,12 +545,9 @@ void Scene::agents_within(AgentId id, double radius, std::vector<AgentId>& out) 
   for (const AgentStep& s : result_.agents)
     if (s.id == id) self = &s;
   if (!self) return;
-  const double r2 = radius * radius;
-  for (const AgentStep& s : result_.agents) {
-    if (s.id == id) continue;
-    const double dx = s.info.x - self->info.x, dy = s.info.y - self->info.y;
-    if (dx * dx + dy * dy <= r2) out.push_back(s.id);
-  }
+  const RadiusQuery near(self->info.x, self->info.y, radius);
+  for (const AgentStep& s : result_.agents)
+    if (s.id != id && near.contains(s.info.x, s.info.y)) out.push_back(s.id);
 }
 
 const AgentState* Scene::agent(AgentId id) const {

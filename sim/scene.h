@@ -15,6 +15,7 @@
 #include "sim/scene_catalog.h"
 #include "sim/scene_config.h"
 #include "sim/scene_rules.h"
+#include "sim/termination_tally.h"
 
 namespace copo::sim {
 
@@ -67,12 +68,7 @@ struct VehicleView {
 // Per-episode tallies of one population (learning agents, or rule-based vehicles).
 struct PopulationCounts {
   int spawned = 0;
-  int ended[5] = {0, 0, 0, 0, 0};  // by Termination
-  int total_ended() const { return ended[1] + ended[2] + ended[3] + ended[4]; }
-  double rate(Termination t) const {
-    const int n = total_ended();
-    return n > 0 ? static_cast<double>(ended[static_cast<int>(t)]) / n : 0.0;
-  }
+  TerminationTally ended;
 };
 
 // Wall-clock seconds spent in step(), split by phase (for benchmarks).

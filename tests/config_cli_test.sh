@@ -54,7 +54,17 @@ done
 expect_error "--set num_agent=3: num_agent: unknown setting" "$BUILD/learner/copo_eval" --checkpoint "$TMP/policy.bin" --set num_agent=3
 
 # copo_render: the scene section's keys.
-"$BUILD/sim/render/copo_render" --set lidar_range=30 --set reward.success_reward=5 --steps 2 --out "$TMP/f.png" > /dev/null 2>&1 \
+"$BUILD/learner/copo_render" --set lidar_range=30 --set reward.success_reward=5 --steps 2 --out "$TMP/f.png" > /dev/null 2>&1 \
   || fail "copo_render --set failed"
-expect_error "scene.lidar_rays: expected a whole number, got 'many'" "$BUILD/sim/render/copo_render" --set lidar_rays=many --steps 1 --out "$TMP/g.png"
+expect_error "scene.lidar_rays: expected a whole number, got 'many'" "$BUILD/learner/copo_render" --set lidar_rays=many --steps 1 --out "$TMP/g.png"
+# copo_render with the trained population, from the checkpoint and from its export alike: the same
+# episode (the policy's scene, its config with --set applied), so the same picture.
+for f in "$TMP/run/checkpoint.bin" "$TMP/policy.bin"; do
+  "$BUILD/learner/copo_render" --checkpoint "$f" --set num_agents=3 --steps 30 --seed 2 \
+    --out "$TMP/trained_$(basename "$f").png" > "$TMP/out.log" 2>&1 || fail "copo_render --checkpoint $f failed"
+  grep -q "at step 30, " "$TMP/out.log" || fail "copo_render --checkpoint $f did not step 30 times"
+done
+cmp -s "$TMP/trained_checkpoint.bin.png" "$TMP/trained_policy.bin.png" || fail "checkpoint and export render differently"
+expect_error "trained on intersection, not on roundabout" "$BUILD/learner/copo_render" --checkpoint "$TMP/policy.bin" --scene roundabout --steps 1 --out "$TMP/g.png"
+expect_error "--policy excludes --checkpoint" "$BUILD/learner/copo_render" --checkpoint "$TMP/policy.bin" --policy idm --steps 1 --out "$TMP/g.png"
 echo "config CLI test passed"

@@ -21,14 +21,15 @@ TEST(Evaluation, MeanStdIsThePopulationMoments) {
 
 TEST(Evaluation, EpisodeMetricsFollowTheSpecsDefinitions) {
   EpisodeOutcome e;
-  e.agents_ended = 20;
-  e.successes = 12;
-  e.crashes = 5;
-  e.out_of_road = 2;
-  e.max_step = 1;
+  using sim::Termination;
+  e.ended.add(Termination::kSuccess, 12);
+  e.ended.add(Termination::kCrash, 5);
+  e.ended.add(Termination::kOutOfRoad, 2);
+  e.ended.add(Termination::kMaxStep, 1);
   e.reward_sum = 100;
-  EXPECT_DOUBLE_EQ(e.success_rate(), 0.6);
-  EXPECT_DOUBLE_EQ(e.crash_rate(), 0.25);
+  EXPECT_EQ(e.ended.total(), 20);
+  EXPECT_DOUBLE_EQ(e.ended.rate(Termination::kSuccess), 0.6);
+  EXPECT_DOUBLE_EQ(e.ended.rate(Termination::kCrash), 0.25);
   EXPECT_DOUBLE_EQ(e.efficiency(), (12.0 - 5.0 - 2.0) / 1000.0);
   EXPECT_DOUBLE_EQ(e.safety(), -7.0);
   EXPECT_DOUBLE_EQ(e.reward_mean(), 5.0);
@@ -60,13 +61,13 @@ TEST(Evaluation, EpisodesAccountForEveryEndedAgentAndAreReproducible) {
         run_episode(scene, c, t.policy(), t.lcf(), 17, a,
                     [&](const sim::Scene&, const sim::StepResult&) { ++observed; });
     EXPECT_EQ(observed, e.steps);
-    EXPECT_GT(e.agents_ended, 0);
-    EXPECT_EQ(e.successes + e.crashes + e.out_of_road + e.max_step, e.agents_ended);
-    EXPECT_LE(e.agents_ended, e.agents_appeared);
+    EXPECT_GT(e.ended.total(), 0);
+    EXPECT_EQ(e.ended, scene.counts(false).ended);  // the scene's own tally of the episode
+    EXPECT_LE(e.ended.total(), e.agents_appeared);
     EXPECT_GE(e.agents_appeared, 8);
     const EpisodeOutcome again = run_episode(scene, c, t.policy(), t.lcf(), 17, b);
     EXPECT_EQ(again.steps, e.steps);
-    EXPECT_EQ(again.crashes, e.crashes);
+    EXPECT_EQ(again.ended, e.ended);
     EXPECT_EQ(again.reward_sum, e.reward_sum);
   }
 }
@@ -81,7 +82,7 @@ TEST(Evaluation, RuleBasedVehiclesAreNotCounted) {
   const EpisodeOutcome e = run_episode(scene, c, t.policy(), t.lcf(), 5, rng);
   // The learning agents' outcomes are the scene's tally of learning agents; the rule-based
   // vehicles are tallied apart and never reach the evaluation.
-  EXPECT_EQ(scene.counts(false).total_ended(), e.agents_ended);
+  EXPECT_EQ(scene.counts(false).ended, e.ended);
   EXPECT_EQ(scene.counts(false).spawned, e.agents_appeared);
   EXPECT_GT(scene.counts(true).spawned, 0);
 }

@@ -157,7 +157,7 @@ TEST(MixedPopulation, RuleBasedVehiclesAreSeenButNotAgents) {
   const PopulationCounts& learners = scene.counts(false);
   const double fraction = static_cast<double>(rb.spawned) / (rb.spawned + learners.spawned);
   EXPECT_NEAR(fraction, 0.5, 0.15);
-  EXPECT_GE(rb.total_ended(), 5);
+  EXPECT_GE(rb.ended.total(), 5);
   EXPECT_GT(rule_based_seen_by_lidar, checked / 2);
 }
 
@@ -173,7 +173,7 @@ TEST(MixedPopulation, FractionBoundsAndExtremes) {
   std::vector<AgentAction> none;
   for (int t = 0; t < 300; ++t) r = &all_rule_based.step(none);
   EXPECT_TRUE(r->agents.empty());
-  EXPECT_GT(all_rule_based.counts(true).ended[static_cast<int>(Termination::kSuccess)], 0);
+  EXPECT_GT(all_rule_based.counts(true).ended.count(Termination::kSuccess), 0);
   EXPECT_EQ(all_rule_based.counts(false).spawned, 0);
 }
 

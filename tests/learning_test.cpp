@@ -26,8 +26,8 @@ double success_over_last(LocalTrainer& t, int iterations, int last) {
   for (int i = 0; i < iterations; ++i) {
     const IterationStats s = t.train_iteration();
     if (i >= iterations - last) {
-      ended += s.metrics.agents_ended;
-      success += s.metrics.by_termination[static_cast<int>(sim::Termination::kSuccess)];
+      ended += s.metrics.ended.total();
+      success += s.metrics.ended.count(sim::Termination::kSuccess);
     }
   }
   return ended > 0 ? double(success) / ended : 0.0;

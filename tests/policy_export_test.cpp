@@ -64,8 +64,7 @@ TEST(PolicyExport, EvaluatesExactlyAsItsCheckpoint) {
   EXPECT_EQ(b.env_steps, t.env_steps());
   EXPECT_EQ(to_proto(a.config).SerializeAsString(), to_proto(b.config).SerializeAsString());
   const EpisodeOutcome x = one_episode(a), y = one_episode(b);
-  EXPECT_EQ(x.successes, y.successes);
-  EXPECT_EQ(x.crashes, y.crashes);
+  EXPECT_EQ(x.ended, y.ended);
   EXPECT_EQ(x.reward_sum, y.reward_sum);
   // The policy and LCF only: a checkpoint carries three value networks and Adam's moments.
   EXPECT_LT(std::filesystem::file_size(export_path) * 10, std::filesystem::file_size(ckpt_path));

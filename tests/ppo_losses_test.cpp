@@ -47,6 +47,40 @@ TEST(GaussianPolicy, LogProbKlEntropyClosedForms) {
   EXPECT_NEAR(gaussian_entropy<double>(out, 2)(0), 2 * (0.5 + kHalfLog2Pi), 1e-12);
 }
 
+// Sampling: the draws have the head's mean and std, and the returned log-probability is the
+// closed form's at the drawn action (up to the float rounding of the stored action).
+TEST(GaussianPolicy, SamplesHaveTheHeadsMomentsAndLogProb) {
+  M out(4, 1);
+  out << 0.5, -1.0, std::log(2.0), std::log(0.5);
+  Rng rng(11);
+  const int n = 200000;
+  double sum[2] = {0, 0}, sq[2] = {0, 0};
+  for (int i = 0; i < n; ++i) {
+    float a[2];
+    const double logp = sample_gaussian<double>(out.col(0), 2, rng, a);
+    M am(2, 1);
+    am << a[0], a[1];
+    if (i < 100) EXPECT_NEAR(logp, gaussian_log_prob<double>(out, am)(0), 1e-5);
+    for (int k = 0; k < 2; ++k) {
+      sum[k] += a[k];
+      sq[k] += double(a[k]) * a[k];
+    }
+  }
+  const double mean[2] = {0.5, -1.0}, sd[2] = {2.0, 0.5};
+  for (int k = 0; k < 2; ++k) {
+    const double m = sum[k] / n, var = sq[k] / n - m * m;
+    EXPECT_NEAR(m, mean[k], 4 * sd[k] / std::sqrt(n)) << k;
+    EXPECT_NEAR(std::sqrt(var), sd[k], 0.01 * sd[k]) << k;
+  }
+  // The same draws in float give the same actions to float rounding.
+  Rng r1(5), r2(5);
+  float ad[2], af[2];
+  sample_gaussian<double>(out.col(0), 2, r1, ad);
+  const Eigen::MatrixXf outf = out.cast<float>();
+  sample_gaussian<float>(outf.col(0), 2, r2, af);
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(ad[k], af[k], 1e-5);
+}
+
 // dL/d(out) of the PPO loss (clipped surrogate + KL) against central finite differences.
 TEST(PpoPolicyLoss, GradientMatchesFiniteDifferences) {
   Rng rng(11);

@@ -15,35 +15,35 @@ if command -v nm > /dev/null; then
   [ -z "$leaked" ] || fail "copo_actor links learner code: $leaked"
 fi
 
-"$BIN/sim/render/copo_render" --scene intersection --steps 20 --out "$TMP/f.png" --width 400
+"$BIN/learner/copo_render" --scene intersection --steps 20 --out "$TMP/f.png" --width 400
 [ "$(head -c 8 "$TMP/f.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "not a PNG"
 [ "$(stat -c %s "$TMP/f.png")" -gt 5000 ] || fail "PNG suspiciously small"
 
-"$BIN/sim/render/copo_render" --scene roundabout --policy follow --steps 60 --trajectory \
+"$BIN/learner/copo_render" --scene roundabout --policy follow --steps 60 --trajectory \
   --window 25 --out "$TMP/t.png"
 [ "$(head -c 8 "$TMP/t.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] ||
   fail "trajectory plot is not a PNG"
 [ "$(stat -c %s "$TMP/t.png")" -gt 5000 ] || fail "trajectory PNG suspiciously small"
 set +e
-msg="$("$BIN/sim/render/copo_render" --trajectory --window 0 --out "$TMP/g.png" 2>&1)"; rc=$?
+msg="$("$BIN/learner/copo_render" --trajectory --window 0 --out "$TMP/g.png" 2>&1)"; rc=$?
 set -e
 [ $rc -eq 2 ] || fail "--window 0 not refused with exit code 2 (rc $rc)"
 echo "$msg" | grep -q -- "--window" || fail "error does not name --window: $msg"
 set +e
-msg="$("$BIN/sim/render/copo_render" --trajectory --steps 10 --out "$TMP/g.png" 2>&1)"; rc=$?
+msg="$("$BIN/learner/copo_render" --trajectory --steps 10 --out "$TMP/g.png" 2>&1)"; rc=$?
 set -e
 [ $rc -eq 2 ] || fail "--steps 10 with --window 25 not refused with exit code 2 (rc $rc)"
 echo "$msg" | grep -q -- "--steps" || fail "error does not name --steps: $msg"
 
 # A missing ffmpeg is reported as such (an empty PATH hides it whether installed or not).
 set +e
-msg="$(PATH=/nonexistent "$BIN/sim/render/copo_render" --steps 2 --video "$TMP/n.mp4" \
+msg="$(PATH=/nonexistent "$BIN/learner/copo_render" --steps 2 --video "$TMP/n.mp4" \
   --out "$TMP/g.png" 2>&1)"; rc=$?
 set -e
 [ $rc -eq 2 ] || fail "--video without ffmpeg not refused with exit code 2 (rc $rc)"
 echo "$msg" | grep -q "ffmpeg" || fail "error does not name ffmpeg: $msg"
 if command -v ffmpeg >/dev/null 2>&1; then
-  "$BIN/sim/render/copo_render" --scene intersection --steps 30 --video "$TMP/v.mp4" \
+  "$BIN/learner/copo_render" --scene intersection --steps 30 --video "$TMP/v.mp4" \
     --width 400 --out "$TMP/v.png"
   [ -s "$TMP/v.mp4" ] || fail "video is missing or empty"
   [ "$(head -c 8 "$TMP/v.mp4" | tail -c 4)" = "ftyp" ] || fail "video is not an MP4"
@@ -52,17 +52,17 @@ else
 fi
 
 set +e
-msg="$("$BIN/sim/render/copo_render" --scene highway --steps 1 --out "$TMP/g.png" 2>&1)"; rc=$?
+msg="$("$BIN/learner/copo_render" --scene highway --steps 1 --out "$TMP/g.png" 2>&1)"; rc=$?
 set -e
 [ $rc -ne 0 ] || fail "unknown scene accepted"
 echo "$msg" | grep -q "unknown scene name 'highway'" || fail "unclear error: $msg"
 set +e
-msg="$("$BIN/sim/render/copo_render" --set num_agents=99 --steps 1 --out "$TMP/g.png" 2>&1)"; rc=$?
+msg="$("$BIN/learner/copo_render" --set num_agents=99 --steps 1 --out "$TMP/g.png" 2>&1)"; rc=$?
 set -e
 [ $rc -ne 0 ] || fail "num_agents=99 accepted"
 echo "$msg" | grep -q "scene.num_agents" || fail "error does not name the field: $msg"
 set +e
-msg="$("$BIN/sim/render/copo_render" --steps 1 --out /nonexistent-dir/x.png 2>&1)"; rc=$?
+msg="$("$BIN/learner/copo_render" --steps 1 --out /nonexistent-dir/x.png 2>&1)"; rc=$?
 set -e
 [ $rc -ne 0 ] || fail "unwritable output accepted"
 echo "$msg" | grep -q "/nonexistent-dir/x.png" || fail "error does not name the path: $msg"

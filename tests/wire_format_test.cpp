@@ -60,7 +60,7 @@ void expect_same_training_data(const Batch& a, const Batch& b) {
     EXPECT_EQ(a.segments[k].bootstrap, b.segments[k].bootstrap);
     EXPECT_EQ(a.agent_of[a.segments[k].start], b.agent_of[b.segments[k].start]);
   }
-  EXPECT_EQ(a.metrics.agents_ended, b.metrics.agents_ended);
+  EXPECT_EQ(a.metrics.ended, b.metrics.ended);
   EXPECT_EQ(a.metrics.reward_sum, b.metrics.reward_sum);
   EXPECT_EQ(a.env_steps, b.env_steps);
 }
@@ -111,6 +111,9 @@ TEST(WireFormat, MalformedFragmentsAreRefusedWithTheField) {
   f = good;
   f.obs_dim(0);
   expect_refused(f, "obs_dim");
+  f = good;
+  f.metrics().agents_ended(good.metrics().agents_ended() + 1);
+  expect_refused(f, "metrics.agents_ended");
   f = good;
   f.segments()[0].length(0);
   expect_refused(f, "segment length");

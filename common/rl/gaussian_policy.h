@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "common/random.h"
+
 namespace copo::learner {
 
 template <typename S>
@@ -25,6 +27,22 @@ Vec<S> gaussian_log_prob(const Mat<S>& out, const Mat<S>& actions) {
       .colwise()
       .sum()
       .transpose();
+}
+
+// Draws one action from the head's output column `out` ([mean (dims), log std (dims)]) into
+// `action` and returns its log-probability; one standard normal draw per component, in order.
+// S is the precision exp() runs in: training samples in double; evaluation in float, in which
+// every committed test figure was evaluated.
+template <typename S, typename Column>
+double sample_gaussian(const Column& out, int dims, Rng& rng, float* action) {
+  double logp = 0.0;
+  for (int k = 0; k < dims; ++k) {
+    const S mean = out(k), log_std = out(dims + k);
+    const double eps = rng.normal();
+    action[k] = static_cast<float>(mean + std::exp(log_std) * eps);
+    logp += -0.5 * eps * eps - log_std - kHalfLog2Pi;
+  }
+  return logp;
 }
 
 // KL(old || new) per sample for diagonal Gaussians.

@@ -9,6 +9,4 @@ add_library(copo_render_lib STATIC
 )
 target_include_directories(copo_render_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(copo_render_lib PUBLIC copo_sim PRIVATE PkgConfig::CAIRO)
-
-add_executable(copo_render copo_render_main.cpp)
-target_link_libraries(copo_render PRIVATE copo_render_lib copo_sim copo_common CLI11::CLI11)
+# The copo_render tool is built in learner/: it can also drive the agents with a trained policy.

@@ -60,11 +60,12 @@ void simple_policy_actions(const RenderRequest& f, const Scene& scene, int t,
 
 }  // namespace
 
-void render_session(const RenderRequest& f) {
+void render_session(const RenderRequest& f, const copo::sim::SceneConfig* given,
+                    const ActionSource& source) {
   copo::sim::SceneConfig config;
   config.scene = f.scene_name;
   for (const auto& kv : f.overrides) copo::sim::apply_scene_override(config, kv);
-  Scene scene(config);
+  Scene scene(given ? *given : config);
   scene.reset(f.seed);
 
   copo::render::RenderOptions frame_options;
@@ -84,22 +85,24 @@ void render_session(const RenderRequest& f) {
   copo::sim::IdmDriver idm;
   copo::Rng rng(f.seed ^ 0x5eedULL);
   std::vector<AgentAction> actions;
-  int successes = 0, crashes = 0, out_of_road = 0;
   for (int t = 0; t < f.steps && !scene.episode_done(); ++t) {
-    simple_policy_actions(f, scene, t, follower, idm, rng, actions);
-    for (const auto& a : scene.step(actions).agents) {
-      successes += a.info.termination == copo::sim::Termination::kSuccess;
-      crashes += a.info.termination == copo::sim::Termination::kCrash;
-      out_of_road += a.info.termination == copo::sim::Termination::kOutOfRoad;
-    }
+    if (source)
+      source(scene, t, actions);
+    else
+      simple_policy_actions(f, scene, t, follower, idm, rng, actions);
+    scene.step(actions);
     if (f.trajectory && t >= f.steps - span) {
       recorded.snapshots.emplace_back();
       scene.vehicles(recorded.snapshots.back());
     }
     if (video) video->add_frame(scene);
   }
-  spdlog::info("{} at step {}, {} alive; so far {} success, {} crash, {} out of road", f.scene_name,
-               scene.episode_step(), scene.num_alive(), successes, crashes, out_of_road);
+  using copo::sim::Termination;
+  const copo::sim::TerminationTally& ended = scene.counts(false).ended;
+  spdlog::info("{} at step {}, {} alive; so far {} success, {} crash, {} out of road",
+               scene.config().scene, scene.episode_step(), scene.num_alive(),
+               ended.count(Termination::kSuccess), ended.count(Termination::kCrash),
+               ended.count(Termination::kOutOfRoad));
 
   if (f.trajectory) {
     const int recorded_steps = static_cast<int>(recorded.snapshots.size());

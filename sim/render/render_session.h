@@ -1,10 +1,13 @@
 #pragma once
 // What copo_render does, as a function: steps a scene with a simple policy (idm, follow, random,
-// sinusoid) and writes a top-down PNG, or a trajectory plot of the last steps, and optionally an
-// MP4 of every step.
+// sinusoid) or a given action source (a trained policy) and writes a top-down PNG, or a
+// trajectory plot of the last steps, and optionally an MP4 of every step.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "sim/scene.h"
 
 namespace copo::render {
 
@@ -24,7 +27,13 @@ struct RenderRequest {
 // Checks the combinations per-flag checks cannot see; throws std::invalid_argument naming the
 // flag.
 void validate(const RenderRequest& f);
+// The actions of the scene's alive agents before step t (a trained policy).
+using ActionSource = std::function<void(const sim::Scene&, int t, std::vector<sim::AgentAction>&)>;
+
 // Throws ConfigError for a bad scene setting, std::runtime_error for a picture it cannot make.
-void render_session(const RenderRequest& f);
+// `config`: the scene to render instead of f.scene_name with f.overrides; `source`: the agents'
+// actions instead of f.policy.
+void render_session(const RenderRequest& f, const sim::SceneConfig* config = nullptr,
+                    const ActionSource& source = {});
 
 }  // namespace copo::render

@@ -69,27 +69,26 @@ int main(int argc, char** argv) {
 
     // Full step: physics, localisation, rewards, terminations, respawns, observations. Only
     // step() is timed (scene.timings()); the policy is not.
-    long agent_steps = 0, episodes = 0, spawned = 0, ended = 0, env_steps = 0;
-    long counts[5] = {0, 0, 0, 0, 0};  // by Termination
+    long agent_steps = 0, episodes = 0, spawned = 0, env_steps = 0;
     const copo::sim::StepResult* r = &scene.reset(seed);
-    spawned += static_cast<long>(r->agents.size());
     scene.reset_timings();
-    long rb_ended = 0, rb_counts[5] = {0, 0, 0, 0, 0};  // rule-based vehicles (--set idm_fraction)
-    auto tally_rule_based = [&] {
-      const copo::sim::PopulationCounts& c = scene.counts(true);
-      rb_ended += c.total_ended();
-      for (int k = 0; k < 5; ++k) rb_counts[k] += c.ended[k];
+    // The scene's own per-episode tallies, summed over episodes: learning agents, and the
+    // rule-based vehicles of --set idm_fraction.
+    copo::sim::TerminationTally learners, rule_based;
+    auto tally = [&] {
+      spawned += scene.counts(false).spawned;
+      learners += scene.counts(false).ended;
+      rule_based += scene.counts(true).ended;
     };
     for (int t = 0;; ++t) {
       if (r->episode_done) {
-        tally_rule_based();
+        tally();
         ++episodes;
         if (episodes_wanted > 0 && episodes >= episodes_wanted) break;
         r = &scene.reset(seed + episodes);
-        spawned += static_cast<long>(r->agents.size());
       }
       if (episodes_wanted == 0 && t >= steps) {
-        tally_rule_based();
+        tally();
         break;
       }
       if (policy == "follow")
@@ -101,13 +100,6 @@ int main(int argc, char** argv) {
       agent_steps += static_cast<long>(actions.size());
       r = &scene.step(actions);
       ++env_steps;
-      for (const auto& a : r->agents) {
-        spawned += a.spawned;
-        if (a.done) {
-          ++ended;
-          ++counts[static_cast<int>(a.info.termination)];
-        }
-      }
     }
     const double full_s = scene.timings().step_s;
     const double physics_in_run_s = scene.timings().physics_s;
@@ -127,7 +119,6 @@ int main(int argc, char** argv) {
 
     const double env_sps = env_steps / full_s;
     const double bullet_sps = bullet_steps / bullet_s;
-    const double denom = ended > 0 ? static_cast<double>(ended) : 1.0;
     std::printf(
         "{\"scene\": \"%s\", \"agents\": %d, \"obs_dim\": %d, \"policy\": \"%s\", \"steps\": %ld, "
         "\"episodes\": %ld, \"env_steps_per_s\": %.1f, \"agent_steps_per_s\": %.1f, "
@@ -140,13 +131,11 @@ int main(int argc, char** argv) {
         scene_name.c_str(), scene.config().num_agents, scene.obs_dim(), policy.c_str(), env_steps,
         episodes, env_sps, agent_steps / full_s, static_cast<double>(agent_steps) / env_steps,
         bullet_sps, bullet_sps / env_sps, full_s / physics_in_run_s, 1e6 * full_s / agent_steps,
-        spawned, ended, counts[static_cast<int>(Termination::kSuccess)] / denom,
-        counts[static_cast<int>(Termination::kCrash)] / denom,
-        counts[static_cast<int>(Termination::kOutOfRoad)] / denom,
-        counts[static_cast<int>(Termination::kMaxStep)] / denom, rb_ended,
-        rb_counts[static_cast<int>(Termination::kSuccess)] / std::max(1.0, double(rb_ended)),
-        rb_counts[static_cast<int>(Termination::kCrash)] / std::max(1.0, double(rb_ended)),
-        rb_counts[static_cast<int>(Termination::kOutOfRoad)] / std::max(1.0, double(rb_ended)));
+        spawned, learners.total(), learners.rate(Termination::kSuccess),
+        learners.rate(Termination::kCrash), learners.rate(Termination::kOutOfRoad),
+        learners.rate(Termination::kMaxStep), rule_based.total(),
+        rule_based.rate(Termination::kSuccess), rule_based.rate(Termination::kCrash),
+        rule_based.rate(Termination::kOutOfRoad));
     if (!json) std::fprintf(stderr, "(--json prints only the object above)\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_sim_bench: error: %s\n", e.what());
