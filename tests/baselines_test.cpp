@@ -5,6 +5,7 @@
 #include <set>
 
 #include "learner/local_trainer.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
@@ -20,15 +21,8 @@ TEST(Curriculum, StagesSwitchAtQuartersOfTheBudget) {
 }
 
 TrainConfig small(Algorithm algo) {
-  TrainConfig c;
-  c.scene.scene = "roundabout";
-  c.scene.num_agents = 24;
-  c.scene = sim::resolve_scene_config(c.scene);
+  TrainConfig c = test::small_train_config("roundabout", 24, 80);
   c.algorithm = algo;
-  c.env_steps_per_batch = 80;
-  c.num_envs = 1;  // one scene, the batch's steps consecutive
-  c.fragment_length = 0;
-  c.hidden = 16;
   return c;
 }
 

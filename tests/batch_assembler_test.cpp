@@ -7,19 +7,14 @@
 
 #include "actor/sampler.h"
 #include "actor/wire_format.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
 
 TrainConfig small() {
-  TrainConfig c;
-  c.scene.scene = "roundabout";
-  c.scene.num_agents = 8;
-  c.scene = sim::resolve_scene_config(c.scene);
-  c.env_steps_per_batch = 40;
-  c.num_envs = 1;
+  TrainConfig c = test::small_train_config("roundabout", 8, 40);
   c.fragment_length = 20;
-  c.hidden = 16;
   return c;
 }
 

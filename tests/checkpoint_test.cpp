@@ -8,19 +8,13 @@
 
 #include "learner/local_trainer.h"
 #include "learner/snapshots.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
 
 TrainConfig tiny(const std::string& scene = "intersection") {
-  TrainConfig c;
-  c.scene.scene = scene;
-  c.scene.num_agents = 4;
-  c.scene = sim::resolve_scene_config(c.scene);
-  c.env_steps_per_batch = 60;
-  c.num_envs = 1;  // one scene, the batch's steps consecutive
-  c.fragment_length = 0;
-  c.hidden = 16;
+  TrainConfig c = test::small_train_config(scene, 4, 60);
   c.minibatch = 64;
   c.sgd_epochs = 1;
   return c;

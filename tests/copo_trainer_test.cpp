@@ -7,6 +7,7 @@
 #include "learner/gemm_threads.h"
 #include "learner/local_trainer.h"
 #include "learner/progress_log.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
@@ -111,15 +112,8 @@ TEST(LcfObjective, EqualAdvantagesPushTowardsFortyFiveDegrees) {
 
 // A 6-agent Intersection CoPO run small enough for unit tests.
 TrainConfig small_copo_config() {
-  TrainConfig c;
-  c.scene.scene = "intersection";
-  c.scene.num_agents = 6;
-  c.scene = sim::resolve_scene_config(c.scene);
+  TrainConfig c = test::small_train_config("intersection", 6, 120, 32);
   c.algorithm = Algorithm::kCopo;
-  c.env_steps_per_batch = 120;
-  c.num_envs = 1;  // one scene, the batch's steps consecutive
-  c.fragment_length = 0;
-  c.hidden = 32;
   c.minibatch = 64;
   c.sgd_epochs = 2;
   return c;

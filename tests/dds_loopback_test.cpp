@@ -14,6 +14,7 @@
 #include "common/dds/dds_node.h"
 #include "idl/copoPubSubTypes.h"
 #include "learner/local_trainer.h"
+#include "train_test_config.h"
 
 namespace copo {
 namespace {
@@ -51,13 +52,7 @@ bool wait_writer_matched(eprosima::fastdds::dds::DataWriter* writer, int n) {
 }
 
 learner::Batch real_batch() {
-  learner::TrainConfig c;
-  c.scene.scene = "roundabout";
-  c.scene = sim::resolve_scene_config(c.scene);
-  c.env_steps_per_batch = 60;
-  c.num_envs = 1;  // one scene, the batch's steps consecutive
-  c.fragment_length = 0;
-  c.hidden = 16;
+  const learner::TrainConfig c = learner::test::small_train_config("roundabout", -1, 60);
   learner::LocalTrainer t(c);
   learner::Batch b;
   t.collector().collect(t.policy(), t.lcf(), b);

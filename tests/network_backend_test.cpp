@@ -9,20 +9,14 @@
 #include "common/config/config_error.h"
 #include "common/nn/vector_kernels.h"
 #include "learner/local_trainer.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
 
 TrainConfig small_config(const std::string& matmul, const std::string& precision) {
-  TrainConfig c;
-  c.scene.scene = "intersection";
-  c.scene.num_agents = 8;
-  c.scene = sim::resolve_scene_config(c.scene);
+  TrainConfig c = test::small_train_config("intersection", 8, 200, 64);
   c.algorithm = Algorithm::kCopo;
-  c.env_steps_per_batch = 200;
-  c.num_envs = 1;  // one scene, the batch's steps consecutive
-  c.fragment_length = 0;
-  c.hidden = 64;
   c.minibatch = 256;
   c.sgd_epochs = 2;
   c.matmul = matmul;

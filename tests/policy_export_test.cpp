@@ -12,19 +12,13 @@
 #include "common/config/config_error.h"
 #include "learner/checkpoint.h"
 #include "learner/local_trainer.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
 
 TrainConfig tiny() {
-  TrainConfig c;
-  c.scene.scene = "intersection";
-  c.scene.num_agents = 4;
-  c.scene = sim::resolve_scene_config(c.scene);
-  c.env_steps_per_batch = 60;
-  c.num_envs = 1;
-  c.fragment_length = 0;
-  c.hidden = 16;
+  TrainConfig c = test::small_train_config("intersection", 4, 60);
   c.minibatch = 64;
   c.sgd_epochs = 1;
   return c;

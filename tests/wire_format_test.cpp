@@ -8,6 +8,7 @@
 
 #include "idl/copoPubSubTypes.h"
 #include "learner/local_trainer.h"
+#include "train_test_config.h"
 
 namespace copo::learner {
 namespace {
@@ -25,15 +26,8 @@ T through_cdr(const T& in) {
 }
 
 Batch collect(Algorithm algo, LocalTrainer** keep = nullptr) {
-  TrainConfig c;
-  c.scene.scene = "roundabout";
-  c.scene.num_agents = 16;
-  c.scene = sim::resolve_scene_config(c.scene);
+  TrainConfig c = test::small_train_config("roundabout", 16, 60);
   c.algorithm = algo;
-  c.env_steps_per_batch = 60;
-  c.num_envs = 1;  // one scene, the batch's steps consecutive
-  c.fragment_length = 0;
-  c.hidden = 16;
   static std::vector<std::unique_ptr<LocalTrainer>> trainers;
   trainers.push_back(std::make_unique<LocalTrainer>(c));
   Batch b;
