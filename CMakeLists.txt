@@ -13,6 +13,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(COPO_NATIVE "Compile with -march=native (binaries then only run on this CPU kind)" OFF)
 option(COPO_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
+# The Python package (learner/python): a pybind11 module that links the static libraries, so
+# they are compiled position-independent.
+option(COPO_PYTHON "Build the Python package copo_sdp (build/python)" ON)
+set(COPO_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+    "The Python the package is built and tested for (Debian's, which sees numpy and pytest)")
+if(COPO_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # Let Eigen keep its GEMM blocking buffers (up to 1 MB) on the stack, so that actor inference

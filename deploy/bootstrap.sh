@@ -17,6 +17,7 @@ PACKAGES=(
   ffmpeg                          # copo_render --video: encodes the frames into an MP4
   iproute2                        # tests/multihost_test.sh: network namespaces as hosts
   clang libclang-rt-14-dev        # deploy/fuzz.sh: libFuzzer targets (tests/fuzz)
+  python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest  # the Python package copo_sdp
 )
 
 missing=()

@@ -40,3 +40,7 @@ add_library(copo_chart STATIC curve_chart.cpp)
 target_link_libraries(copo_chart PUBLIC copo_curves PRIVATE PkgConfig::CAIRO)
 add_executable(copo_plot copo_plot_main.cpp)
 target_link_libraries(copo_plot PRIVATE copo_chart CLI11::CLI11)
+
+if(COPO_PYTHON)
+  add_subdirectory(python)
+endif()

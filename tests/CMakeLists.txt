@@ -108,3 +108,11 @@ foreach(t fragment config checkpoint)
 endforeach()
 add_executable(copo_fuzz_seeds fuzz/make_seeds.cpp)
 target_link_libraries(copo_fuzz_seeds PRIVATE copo_wire copo_learner_core)
+
+# The Python package (learner/python): pytest through ctest, against the built package.
+if(COPO_PYTHON)
+  add_test(NAME python COMMAND ${COPO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                               ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;COPO_BUILD_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=1")
+endif()

@@ -11,7 +11,11 @@
 
 namespace copo::render {
 
-void render_scene_png(const sim::Scene& scene, const std::string& path, const RenderOptions& opt) {
+namespace {
+
+// Paints the scene onto a new image surface; the caller owns both.
+cairo_t* paint_scene(const sim::Scene& scene, const RenderOptions& opt,
+                     cairo_surface_t** out_surface) {
   const sim::RoadNetwork& net = scene.network();
   const PictureFrame frame = fit_network(net, opt.width_px, opt.margin_m);
   const WorldView& v = frame.view;
@@ -41,8 +45,41 @@ void render_scene_png(const sim::Scene& scene, const std::string& path, const Re
                               "  alive " + std::to_string(scene.num_alive()) + "  spawned " +
                               std::to_string(scene.agents_spawned());
   cairo_show_text(cr, caption.c_str());
+  *out_surface = surface;
+  return cr;
+}
 
+}  // namespace
+
+void render_scene_png(const sim::Scene& scene, const std::string& path, const RenderOptions& opt) {
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = paint_scene(scene, opt, &surface);
   finish_png(surface, cr, path);
+}
+
+RgbImage render_scene_rgb(const sim::Scene& scene, const RenderOptions& opt) {
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = paint_scene(scene, opt, &surface);
+  cairo_destroy(cr);
+  cairo_surface_flush(surface);
+  RgbImage img;
+  img.width = cairo_image_surface_get_width(surface);
+  img.height = cairo_image_surface_get_height(surface);
+  img.pixels.resize(static_cast<size_t>(img.width) * img.height * 3);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int y = 0; y < img.height; ++y) {
+    // ARGB32 is a native-endian 32-bit word per pixel; the picture is opaque.
+    const auto* row = reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(y) * stride);
+    uint8_t* out = img.pixels.data() + static_cast<size_t>(y) * img.width * 3;
+    for (int x = 0; x < img.width; ++x) {
+      out[3 * x] = static_cast<uint8_t>(row[x] >> 16);
+      out[3 * x + 1] = static_cast<uint8_t>(row[x] >> 8);
+      out[3 * x + 2] = static_cast<uint8_t>(row[x]);
+    }
+  }
+  cairo_surface_destroy(surface);
+  return img;
 }
 
 }  // namespace copo::render
