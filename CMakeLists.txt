@@ -20,6 +20,9 @@ set(COPO_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
     "The Python the package is built and tested for (Debian's, which sees numpy and pytest)")
 if(COPO_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # -fPIC alone lets every global function be interposed, which stops GCC from inlining them:
+  # copo_sim_bench ran 30 % slower. Nothing here relies on interposition.
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 add_compile_options(-Wall -Wextra)
