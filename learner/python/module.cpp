@@ -283,6 +283,16 @@ PYBIND11_MODULE(_core, m) {
             v.step(actions.data());
           },
           py::arg("actions"))
+      .def(
+          "agents_within",
+          [](const python::VectorEnv& v, int env, int id, double radius) {
+            if (env < 0 || env >= v.num_envs())
+              throw std::invalid_argument("no scene " + std::to_string(env));
+            std::vector<sim::AgentId> out;
+            v.scene(env).agents_within(id, radius, out);
+            return std::vector<int>(out.begin(), out.end());
+          },
+          py::arg("env"), py::arg("id"), py::arg("radius"))
       .def_property_readonly("num_envs", &python::VectorEnv::num_envs)
       .def_property_readonly("max_agents", &python::VectorEnv::max_agents)
       .def_property_readonly("obs_dim", &python::VectorEnv::obs_dim)

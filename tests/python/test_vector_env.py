@@ -80,5 +80,11 @@ def test_auto_reset_and_masks():
                 # Every agent alive before the step is reported in the same slot.
                 assert np.all(a["valid"][e][alive_before[e] == 1] == 1)
     assert resets >= 2
+    # Neighbour queries per scene: everyone is within 1 km, nobody within 0 m.
+    e = 0
+    ids = [int(i) for i in a["ids"][e][a["alive"][e] == 1]]
+    if ids:
+        assert sorted(venv.agents_within(e, ids[0], 1000.0)) == sorted(ids[1:])
+        assert venv.agents_within(e, ids[0], 0.0) == []
     with pytest.raises(ValueError):
         venv.step(np.zeros((2, 3, 2), np.float32))

@@ -55,5 +55,9 @@ class VectorEnv:
     def arrays(self):
         return self._arrays
 
+    def agents_within(self, env, agent_id, radius):
+        """Ids of the other agents of scene ``env`` within ``radius`` metres of ``agent_id``."""
+        return self._env.agents_within(int(env), int(agent_id), float(radius))
+
     def sample_actions(self, rng):
         return rng.uniform(-1, 1, (self.num_envs, self.max_agents, 2)).astype(np.float32)
