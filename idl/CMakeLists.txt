@@ -19,6 +19,7 @@ target_link_libraries(copo_idl PUBLIC fastcdr fastrtps)
 target_compile_options(copo_idl PRIVATE -w)  # generated code
 
 # The process-wide DDS participant, transports and QoS (used by actors and the learner).
-add_library(copo_dds STATIC ${PROJECT_SOURCE_DIR}/common/dds/dds_node.cpp)
+add_library(copo_dds STATIC ${PROJECT_SOURCE_DIR}/common/dds/dds_node.cpp
+                     ${PROJECT_SOURCE_DIR}/common/dds/shm_space.cpp)
 target_include_directories(copo_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(copo_dds PUBLIC fastrtps fastcdr spdlog::spdlog)

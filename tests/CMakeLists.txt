@@ -49,7 +49,7 @@ add_executable(copo_wire_tests wire_format_test.cpp batch_assembler_test.cpp)
 target_link_libraries(copo_wire_tests PRIVATE copo_wire copo_gate copo_learner_core GTest::gtest_main)
 gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(copo_dds_tests dds_loopback_test.cpp)
+add_executable(copo_dds_tests dds_loopback_test.cpp shm_space_unit_test.cpp)
 target_link_libraries(copo_dds_tests PRIVATE copo_heartbeat copo_wire copo_learner_core GTest::gtest_main)
 target_compile_definitions(copo_dds_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # DDS tests run one at a time: concurrent participants on one machine compete for the same
@@ -71,6 +71,9 @@ endforeach()
 # Needs root for network namespaces; reports SKIPPED (exit 77) otherwise.
 add_test(NAME multihost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(multihost PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# Needs root for mount namespaces (a private tmpfs at /dev/shm); SKIPPED (77) otherwise.
+add_test(NAME shm_space COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shm_space_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(shm_space PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 # The transport benchmark runs (tiny sizes): it measures, this only checks that it works.
 add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/copo_transport_bench --json --senders 2 --fragments 4 --repeats 1 --rounds 5 --agents 10 --fragment-length 50)
 set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")

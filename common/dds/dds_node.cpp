@@ -13,6 +13,8 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <thread>
 
+#include "common/dds/shm_space.h"
+
 namespace copo::dds {
 namespace fdds = eprosima::fastdds::dds;
 namespace {
@@ -163,12 +165,35 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
   } else {
     pqos.name("copo");
     pqos.transport().use_builtin_transports = false;
+    // The files of killed processes first: they hold /dev/shm space and participant ids.
+    const ShmCleanup cleaned = remove_dead_shm_files();
+    if (cleaned.segments + cleaned.ports > 0)
+      spdlog::info(
+          "DDS: removed the shared-memory files of dead processes: {} segments, {} ports "
+          "({} MB)",
+          cleaned.segments, cleaned.ports, cleaned.bytes >> 20);
+    bool udp = o.udp;
     if (o.shared_memory) {
-      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-      shm->segment_size(64 * 1024 * 1024);
-      pqos.transport().user_transports.push_back(shm);
+      const ShmChoice c = choose_shm_segment();
+      if (c.use) {
+        auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+        shm->segment_size(c.segment_bytes);
+        pqos.transport().user_transports.push_back(shm);
+        if (c.reason.empty())
+          spdlog::debug("DDS: shared-memory segment {} MB", c.segment_bytes >> 20);
+        else
+          spdlog::info("DDS: shared-memory segment {} MB, smaller than 64 MB: {}",
+                       c.segment_bytes >> 20, c.reason);
+      } else {
+        spdlog::warn(
+            "DDS: shared memory off, UDP only: {}. Mapping a segment anyway would end in SIGBUS. "
+            "Fix: give the container more shared memory (docker run --shm-size=1g; Kubernetes: "
+            "an emptyDir with medium Memory at /dev/shm), or run with --transport udp",
+            c.reason);
+        udp = true;
+      }
     }
-    if (o.udp) {
+    if (udp) {
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       udp->sendBufferSize = 4 * 1024 * 1024;
       udp->receiveBufferSize = 4 * 1024 * 1024;

@@ -1,0 +1,35 @@
+#pragma once
+// Shared memory that fits its machine (containers default to a 64 MB /dev/shm, where three
+// participants mapping 64 MB each died of SIGBUS) and that does not fill up with the files of
+// killed processes.
+#include <cstdint>
+#include <string>
+
+namespace copo::dds {
+
+struct ShmCleanup {
+  int segments = 0;    // participant segments (fastrtps_<16 hex>) of dead processes
+  int ports = 0;       // ports (fastrtps_portN) nobody listens on
+  uint64_t bytes = 0;  // freed
+};
+
+// Removes the Fast DDS files in `dir` whose owners are dead: a segment or port whose lock file
+// (_el / _sl) nobody holds (the check `fastdds shm clean` makes), and port files without any
+// lock file (their listener is gone). Files younger than `min_age_s` are left alone: a process
+// that is starting may not hold its lock yet. Never touches a file whose lock is held.
+ShmCleanup remove_dead_shm_files(const std::string& dir = "/dev/shm", double min_age_s = 10.0);
+
+struct ShmChoice {
+  bool use = false;  // false: shared memory off (UDP only)
+  uint32_t segment_bytes = 0;
+  uint64_t free_bytes = 0, total_bytes = 0;
+  std::string reason;  // why it is off, or smaller than wanted (empty: as wanted)
+};
+
+// The segment this process may map: `wanted`, or a quarter of what is free in `dir` (so that the
+// processes after it fit too), but at least `floor` bytes; below that, or when `dir` is missing
+// or read-only, shared memory is off.
+ShmChoice choose_shm_segment(const std::string& dir = "/dev/shm", uint32_t wanted = 64u << 20,
+                             uint32_t floor = 4u << 20);
+
+}  // namespace copo::dds
