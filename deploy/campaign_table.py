@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""The campaign's tables (issue 17) from what is committed in docs/results/campaign: the paper's
+Table 2 side by side with ours under the three test protocols, the training success over the
+last 2 % of env steps, failures per episode, the LCF at the end, Welch t of CoPO against IPO per
+scene, Table 3 (0/25/50/75 % rule-based vehicles) and the compute each run took.
+
+    python3 deploy/campaign_table.py [docs/results/campaign] > table.md
+
+Standard library only. A run directory is SCENE_ALGO_sSEED with protocols.csv, progress.csv,
+evaluation.csv and hardware.txt (deploy/collect_run.sh writes them).
+"""
+import csv
+import math
+import pathlib
+import re
+import statistics
+import sys
+
+SCENES = ["roundabout", "intersection", "tollgate", "bottleneck", "parking_lot"]
+# The seed paper's Table 2 (shared/spec/copo.md): test success / failures per episode, 8 seeds.
+PUBLISHED = {
+    "ipo": [(.687, 38.3), (.723, 35.5), (.043, 181.5), (.232, 71.1), (.184, 50.6)],
+    "mfpo": [(.744, 29.5), (.730, 38.2), (.149, 172.6), (.146, 91.8), (.228, 49.1)],
+    "cl": [(.647, 40.7), (.701, 39.8), (.339, 110.8), (.518, 59.9), (.158, 62.2)],
+    "copo": [(.779, 19.7), (.814, 22.1), (.335, 88.6), (.567, 36.7), (.215, 41.1)],
+}
+PROTOCOLS = ["final", "last3", "authors"]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def run_summary(d):
+    m = re.match(r"(.+)_s(\d+)$", d.name)
+    scene = next((s for s in SCENES if m and m.group(1).startswith(s + "_")), None)
+    if not scene:
+        return None
+    out = {"scene": scene, "algo": m.group(1)[len(scene) + 1:], "seed": int(m.group(2))}
+    for row in read_csv(d / "protocols.csv"):
+        out[row["protocol"]] = float(row["success"])
+        out[row["protocol"] + "_failures"] = float(row["failures"])
+    prog = read_csv(d / "progress.csv")
+    last = int(prog[-1]["env_steps"])
+    tail = [r for r in prog if int(r["env_steps"]) > 0.98 * last]
+    ended = sum(int(r["agents_ended"]) for r in tail)
+    out["train_success"] = sum(float(r["success_rate"]) * int(r["agents_ended"]) for r in tail) / max(1, ended)
+    out["env_steps"] = last
+    out["lcf_deg"] = float(prog[-1]["lcf_mean_deg"]) if prog[-1].get("lcf_mean_deg") else float("nan")
+    out["compute_s"] = sum(float(r["sample_s"]) + float(r["update_s"]) for r in prog)
+    ev = {float(r["idm_fraction"]): float(r["success_mean"]) for r in read_csv(d / "evaluation.csv")}
+    out["idm"] = ev
+    hw = (d / "hardware.txt").read_text() if (d / "hardware.txt").exists() else ""
+    out["cpu"] = next((l.split(":", 1)[1].strip() for l in hw.splitlines() if l.startswith("cpu:")), "?")
+    return out
+
+
+def mean_std(xs):
+    if not xs:
+        return float("nan"), float("nan")
+    return statistics.fmean(xs), (statistics.stdev(xs) if len(xs) > 1 else 0.0)
+
+
+def welch_t(a, b):
+    """t of mean(a) - mean(b) with unequal variances; nan when either has fewer than 2."""
+    if len(a) < 2 or len(b) < 2:
+        return float("nan")
+    va, vb = statistics.variance(a) / len(a), statistics.variance(b) / len(b)
+    return (statistics.fmean(a) - statistics.fmean(b)) / math.sqrt(va + vb) if va + vb > 0 else float("nan")
+
+
+def fmt(m, s):
+    return "-" if math.isnan(m) else f"{m:.3f} ± {s:.3f}"
+
+
+def main():
+    root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "docs/results/campaign")
+    runs = [r for d in sorted(root.iterdir()) if d.is_dir() and (d / "protocols.csv").exists()
+            for r in [run_summary(d)] if r]
+    groups = {}
+    for r in runs:
+        groups.setdefault((r["scene"], r["algo"]), []).append(r)
+    print("## Table 2: test success (mean ± std over seeds), ours and the paper's\n")
+    print("| scene | algorithm | seeds | final | last 3 | authors' selection | paper | training, last 2 % "
+          "| failures / episode (final) | paper | LCF at the end (deg) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for scene in SCENES:
+        for algo in sorted({a for s, a in groups if s == scene}):
+            g = groups[(scene, algo)]
+            cells = [fmt(*mean_std([r[p] for r in g if p in r])) for p in PROTOCOLS]
+            pub = PUBLISHED.get(algo)
+            ps, pf = pub[SCENES.index(scene)] if pub else (float("nan"), float("nan"))
+            lcf = [r["lcf_deg"] for r in g if algo.startswith("copo") and not math.isnan(r["lcf_deg"])]
+            print(f"| {scene} | {algo} | {len(g)} | " + " | ".join(cells) +
+                  f" | {'-' if math.isnan(ps) else f'{ps:.3f}'} | {fmt(*mean_std([r['train_success'] for r in g]))}"
+                  f" | {fmt(*mean_std([r['final_failures'] for r in g if 'final_failures' in r]))}"
+                  f" | {'-' if math.isnan(pf) else pf} | {fmt(*mean_std(lcf)) if lcf else '-'} |")
+    print("\n## CoPO against IPO (Welch t over seeds, per protocol)\n")
+    print("| scene | seeds CoPO / IPO | final | last 3 | authors' selection |")
+    print("|---|---|---|---|---|")
+    for scene in SCENES:
+        c, i = groups.get((scene, "copo"), []), groups.get((scene, "ipo"), [])
+        if not c or not i:
+            continue
+        ts = []
+        for p in PROTOCOLS:
+            a, b = [r[p] for r in c if p in r], [r[p] for r in i if p in r]
+            t = welch_t(a, b)
+            ts.append(f"{statistics.fmean(a) - statistics.fmean(b):+.3f} (t {t:.2f})"
+                      if not math.isnan(t) else "-")
+        print(f"| {scene} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
+    print("\n## Table 3: test success with rule-based vehicles (final policy, mean over seeds)\n")
+    print("| scene | algorithm | seeds | 0 % | 25 % | 50 % | 75 % |")
+    print("|---|---|---|---|---|---|---|")
+    for (scene, algo), g in sorted(groups.items(), key=lambda kv: (SCENES.index(kv[0][0]), kv[0][1])):
+        cols = [statistics.fmean([r["idm"][f] for r in g if f in r["idm"]]) if any(f in r["idm"] for r in g)
+                else float("nan") for f in (0.0, 0.25, 0.5, 0.75)]
+        print(f"| {scene} | {algo} | {len(g)} | " + " | ".join("-" if math.isnan(x) else f"{x:.3f}" for x in cols) + " |")
+    total = sum(r["compute_s"] for r in runs)
+    print("\n## Compute\n")
+    print("| run | CPU | env steps | compute (h) | env steps/s |")
+    print("|---|---|---|---|---|")
+    for r in runs:
+        print(f"| {r['scene']}_{r['algo']}_s{r['seed']} | {r['cpu']} | {r['env_steps']} | "
+              f"{r['compute_s'] / 3600:.2f} | {r['env_steps'] / max(r['compute_s'], 1e-9):.0f} |")
+    print(f"\n{len(runs)} runs, {total / 3600:.1f} CPU-hours of sampling and updates in all (one "
+          f"core each), {total / 3600 / max(1, len(runs)):.2f} h per 1 M-step run, against the "
+          f"authors' 4.6 h per 1 M-step run.")
+
+
+if __name__ == "__main__":
+    main()
