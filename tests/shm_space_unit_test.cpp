@@ -78,10 +78,16 @@ TEST(ShmSpace, OnlyTheFilesOfDeadOwnersAreRemoved) {
   const int listener = ::open((d.path / "fastrtps_port7413_sl").c_str(), O_RDWR);
   ASSERT_EQ(::flock(live, LOCK_EX), 0);
   ASSERT_EQ(::flock(listener, LOCK_SH), 0);
-  const ShmCleanup c = remove_dead_shm_files(d.path.string(), 10.0);
-  EXPECT_EQ(c.segments, 1);
+  // By default ports stay (they reserve the participant ids of dead processes).
+  const ShmCleanup segments_only = remove_dead_shm_files(d.path.string(), 10.0);
+  EXPECT_EQ(segments_only.segments, 1);
+  EXPECT_EQ(segments_only.ports, 0);
+  EXPECT_TRUE(d.has("fastrtps_port7411"));
+  EXPECT_FALSE(d.has("fastrtps_0123456789abcdef"));
+  const ShmCleanup c = remove_dead_shm_files(d.path.string(), 10.0, true);
+  EXPECT_EQ(c.segments, 0);
   EXPECT_EQ(c.ports, 1);
-  EXPECT_GE(c.bytes, 4096u);
+  EXPECT_GE(segments_only.bytes, 4096u);
   EXPECT_FALSE(d.has("fastrtps_0123456789abcdef"));
   EXPECT_FALSE(d.has("fastrtps_0123456789abcdef_el"));
   EXPECT_FALSE(d.has("fastrtps_port7411"));
@@ -94,7 +100,7 @@ TEST(ShmSpace, OnlyTheFilesOfDeadOwnersAreRemoved) {
   ::close(live);
   ::close(listener);
   // With the locks released, the formerly live ones are dead too.
-  const ShmCleanup after = remove_dead_shm_files(d.path.string(), 10.0);
+  const ShmCleanup after = remove_dead_shm_files(d.path.string(), 10.0, true);
   EXPECT_EQ(after.segments, 1);
   EXPECT_EQ(after.ports, 1);
   EXPECT_FALSE(d.has("fastrtps_fedcba9876543210"));

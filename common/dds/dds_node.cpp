@@ -165,13 +165,12 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
   } else {
     pqos.name("copo");
     pqos.transport().use_builtin_transports = false;
-    // The files of killed processes first: they hold /dev/shm space and participant ids.
+    // The segments of killed processes first: they hold /dev/shm space. (Their ports stay: they
+    // keep the next process off the dead one's participant id.)
     const ShmCleanup cleaned = remove_dead_shm_files();
-    if (cleaned.segments + cleaned.ports > 0)
-      spdlog::info(
-          "DDS: removed the shared-memory files of dead processes: {} segments, {} ports "
-          "({} MB)",
-          cleaned.segments, cleaned.ports, cleaned.bytes >> 20);
+    if (cleaned.segments > 0)
+      spdlog::info("DDS: removed the shared-memory files of dead processes: {} segments ({} MB)",
+                   cleaned.segments, cleaned.bytes >> 20);
     bool udp = o.udp;
     if (o.shared_memory) {
       const ShmChoice c = choose_shm_segment();

@@ -46,7 +46,7 @@ uint64_t remove_file(const std::string& path) {
 
 }  // namespace
 
-ShmCleanup remove_dead_shm_files(const std::string& dir, double min_age_s) {
+ShmCleanup remove_dead_shm_files(const std::string& dir, double min_age_s, bool remove_ports) {
   ShmCleanup out;
   DIR* d = ::opendir(dir.c_str());
   if (!d) return out;
@@ -59,6 +59,9 @@ ShmCleanup remove_dead_shm_files(const std::string& dir, double min_age_s) {
     const bool lock_file = ends_with(name, "_el") || ends_with(name, "_sl");
     const std::string base = lock_file ? name.substr(0, name.size() - 3) : name;
     const bool port = starts_with(base, "fastrtps_port");
+    // Ports stay: a dead process's port files are how the next process knows not to take its
+    // participant id, whose reuse Fast DDS 2.9.1 gets wrong (dds_node.h). They are 52 KB each.
+    if (port && !remove_ports) continue;
     if (lock_file) {
       // A lock file: its segment or port is dead when nobody holds any of its locks.
       if (old_file_size(p + name, min_age_s) < 0) continue;

@@ -13,11 +13,15 @@ struct ShmCleanup {
   uint64_t bytes = 0;  // freed
 };
 
-// Removes the Fast DDS files in `dir` whose owners are dead: a segment or port whose lock file
-// (_el / _sl) nobody holds (the check `fastdds shm clean` makes), and port files without any
-// lock file (their listener is gone). Files younger than `min_age_s` are left alone: a process
-// that is starting may not hold its lock yet. Never touches a file whose lock is held.
-ShmCleanup remove_dead_shm_files(const std::string& dir = "/dev/shm", double min_age_s = 10.0);
+// Removes the Fast DDS files in `dir` whose owners are dead: a segment (the 64 MB files that
+// fill /dev/shm) whose lock file (_el) nobody holds, the check `fastdds shm clean` makes. With
+// `remove_ports` also ports whose locks nobody holds and port files without any lock; processes
+// keep them (false), because a dead process's ports are what stops the next one from taking its
+// participant id (the Fast DDS 2.9.1 reuse race, dds_node.h). Files younger than `min_age_s`
+// are left alone: a process that is starting may not hold its lock yet. Never touches a file
+// whose lock is held.
+ShmCleanup remove_dead_shm_files(const std::string& dir = "/dev/shm", double min_age_s = 10.0,
+                                 bool remove_ports = false);
 
 struct ShmChoice {
   bool use = false;  // false: shared memory off (UDP only)
