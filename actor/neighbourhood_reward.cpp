@@ -13,6 +13,17 @@ NeighbourhoodRule parse_neighbourhood_rule(const std::string& name) {
                               "'");
 }
 
+double global_reward(const sim::StepResult& step) {
+  double sum = 0.0;
+  int acted = 0;
+  for (const auto& a : step.agents)
+    if (!a.spawned) {
+      sum += a.reward;
+      ++acted;
+    }
+  return acted > 0 ? sum / static_cast<double>(acted) : 0.0;
+}
+
 std::vector<float> neighbourhood_rewards(const sim::StepResult& step, double radius,
                                          NeighbourhoodRule rule) {
   std::vector<float> out;

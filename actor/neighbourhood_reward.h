@@ -22,6 +22,8 @@ NeighbourhoodRule parse_neighbourhood_rule(const std::string& name);
 // `out`; `candidates` is scratch. Both keep their capacity, so the step loop allocates nothing.
 void neighbourhood_rewards(const sim::StepResult& step, double radius, NeighbourhoodRule rule,
                            std::vector<float>& out, std::vector<const sim::AgentStep*>& candidates);
+// The global reward r^G of the step: the mean reward of every agent that acted (0 when none).
+double global_reward(const sim::StepResult& step);
 // The same, returned (tests).
 std::vector<float> neighbourhood_rewards(const sim::StepResult& step, double radius,
                                          NeighbourhoodRule rule);

@@ -197,9 +197,7 @@ void RolloutCollector::collect(const nn::Mlp<float>& policy, const LcfDistributi
     acted.clear();
     for (const auto& a : r.agents)
       if (!a.spawned) acted.push_back(&a);
-    double global = 0.0;
-    for (const auto* a : acted) global += a->reward;
-    if (!acted.empty()) global /= static_cast<double>(acted.size());
+    const double global = global_reward(r);
     neighbourhood_rewards(r, config_.neighbourhood_radius, neighbourhood_rule_, r_n,
                           neighbour_candidates);
     for (size_t k = 0; k < acted.size(); ++k) {

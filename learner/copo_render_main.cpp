@@ -17,9 +17,10 @@ int main(int argc, char** argv) {
                  "--checkpoint: checked against the policy's)");
   app.add_option("--steps", f.steps, "env steps before the picture")->check(CLI::NonNegativeNumber);
   app.add_option("--out", f.out, "output PNG path (the trajectory plot with --trajectory)");
-  auto* simple = app.add_option("--policy", f.policy,
-                                "idm (rule-based driver) | follow (lane follower) | random | sinusoid")
-                     ->check(CLI::IsMember({"idm", "follow", "random", "sinusoid"}));
+  auto* simple =
+      app.add_option("--policy", f.policy,
+                     "idm (rule-based driver) | follow (lane follower) | random | sinusoid")
+          ->check(CLI::IsMember({"idm", "follow", "random", "sinusoid"}));
   app.add_option("--checkpoint,--export", trained,
                  "a trained population drives the agents: a policy export or a checkpoint")
       ->excludes(simple);

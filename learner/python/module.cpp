@@ -37,7 +37,7 @@ sim::SceneConfig scene_config(const std::string& name, const std::vector<std::st
 }
 
 // One step result as a dict of arrays, one row per reported agent (spawn order).
-py::dict result_dict(const sim::Scene& scene, const sim::StepResult& r) {
+py::dict result_dict(const sim::StepResult& r) {
   const size_t n = r.agents.size(), d = static_cast<size_t>(r.obs_dim);
   auto ids = array<int32_t>({n});
   auto obs = array<float>({n, d});
@@ -68,7 +68,6 @@ py::dict result_dict(const sim::Scene& scene, const sim::StepResult& r) {
   out["pose"] = pose;
   out["episode_step"] = r.episode_step;
   out["episode_done"] = r.episode_done;
-  (void)scene;
   return out;
 }
 
@@ -77,7 +76,7 @@ class PyScene {
   PyScene(const std::string& name, const std::vector<std::string>& settings)
       : scene_(std::make_unique<sim::Scene>(scene_config(name, settings))) {}
   explicit PyScene(const sim::SceneConfig& config) : scene_(std::make_unique<sim::Scene>(config)) {}
-  py::dict reset(uint64_t seed) { return result_dict(*scene_, scene_->reset(seed)); }
+  py::dict reset(uint64_t seed) { return result_dict(scene_->reset(seed)); }
   py::dict step(py::array_t<int32_t, py::array::c_style | py::array::forcecast> ids,
                 py::array_t<float, py::array::c_style | py::array::forcecast> actions) {
     if (actions.ndim() != 2 || actions.shape(1) != 2 || actions.shape(0) != ids.size())
@@ -90,7 +89,7 @@ class PyScene {
       py::gil_scoped_release release;
       r = &scene_->step(actions_);
     }
-    return result_dict(*scene_, *r);
+    return result_dict(*r);
   }
   // Neighbourhood and global rewards of the last result, one per row (0 for spawned rows).
   py::tuple team_rewards(double radius) {
@@ -99,11 +98,7 @@ class PyScene {
     const size_t n = r.agents.size();
     auto nb = array<float>({n});
     auto gl = array<float>({n});
-    double g = 0.0;
-    int acted = 0;
-    for (const auto& a : r.agents)
-      if (!a.spawned) g += a.reward, ++acted;
-    if (acted > 0) g /= acted;
+    const double g = learner::global_reward(r);
     for (size_t i = 0, k = 0; i < n; ++i) {
       const bool s = r.agents[i].spawned;
       nb.mutable_at(i) = s ? 0.0f : r_n_[k];

@@ -61,14 +61,7 @@ void VectorEnv::write_result(int e, const sim::StepResult& r, bool fresh) {
     termination[k] = 0;
   }
   // Rewards of the agents that acted: neighbourhood and global as the trainer computes them.
-  double g = 0.0;
-  int acted = 0;
-  for (const auto& a : r.agents)
-    if (!a.spawned) {
-      g += a.reward;
-      ++acted;
-    }
-  if (acted > 0) g /= acted;
+  const double g = learner::global_reward(r);
   neighbourhood_rewards(r, radius_, learner::NeighbourhoodRule::kActed, r_n_[e], candidates_[e]);
   int next_free = 0, k_acted = 0;
   for (const auto& a : r.agents) {

@@ -204,8 +204,7 @@ bool ParkingLotRules::spawns_first(const RoadNetwork& net, const SpawnSlot& slot
   return net.road(slot.road).zone >= 0;
 }
 
-void ParkingLotRules::destinations(const RoadNetwork& net, int road,
-                                   std::vector<int>& out) const {
+void ParkingLotRules::destinations(const RoadNetwork& net, int road, std::vector<int>& out) const {
   out.clear();
   const bool from_space = net.road(road).zone >= 0;
   for (int d : net.reachable_destinations(road)) {
