@@ -6,13 +6,14 @@
 # Usage: deploy/train.sh [--scene S] [--algo A] [--actors N] [--steps N] [--config FILE]
 #          [--run-dir DIR] [--resume RUN_DIR] [--sync] [--max-policy-lag K] [--domain D]
 #          [--fragment-length N] [--scenes-per-actor N] [--seed N] [--secure DIR]
-#          [--snapshot-every N] [--learner-threads N] [--set key=value ...]
+#          [--snapshot-every N] [--learner-threads N] [--transport T] [--set key=value ...]
 #   --scene      roundabout | intersection (default) | tollgate | bottleneck | parking_lot
 #   --algo       copo (default) | ipo | copo_fixed_lcf | mfpo | cl | ccppo
 #   --sync       max_policy_lag 0: strictly on-policy, reproducible from the seed
 #   --resume     continue RUN_DIR from its last checkpoint (same config, same run id)
 #   --secure     DDS Security with the material in DIR (made by deploy/security/make_certs.sh
 #                DIR when DIR does not exist yet): authenticated, access-controlled, encrypted
+#   --transport  shm,udp (default) | udp | shm: UDP stays on loopback (127.0.0.1) either way
 #   --snapshot-every  keep a copy of the checkpoint every N env steps in RUN_DIR/snapshots/
 #   --learner-threads threads of the learner's matrix products (default: the cores not taken by
 #                the actors, at least 1; a synchronous run reproduces for the same count)
@@ -22,7 +23,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
-RESUME="" LAG=4 SCENES=0 SNAPSHOT=0 EXTRA=() SECURE=() LEARNER_THREADS=0
+RESUME="" LAG=4 SCENES=0 SNAPSHOT=0 EXTRA=() SECURE=() LEARNER_THREADS=0 TRANSPORT=shm,udp
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -43,7 +44,8 @@ while [ $# -gt 0 ]; do
     --seed) need "$@"; EXTRA+=("seed=$2"); shift 2 ;;
     --set) need "$@"; EXTRA+=("$2"); shift 2 ;;
     --secure) need "$@"; SECURE=(--secure "$2"); shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    --transport) need "$@"; TRANSPORT="$2"; shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "train.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -53,6 +55,7 @@ for v in "--actors:$ACTORS" "--fragment-length:$FRAGMENT" "--domain:$DOMAIN" "--
   case "${v#*:}" in ''|*[!0-9]*) echo "train.sh: ${v%%:*} needs a whole number, got '${v#*:}'" >&2; exit 2 ;; esac
 done
 [ "$ACTORS" -ge 1 ] || { echo "train.sh: --actors must be at least 1" >&2; exit 2; }
+case "$TRANSPORT" in shm,udp|udp,shm|udp|shm) ;; *) echo "train.sh: --transport '$TRANSPORT' is not shm,udp | udp | shm" >&2; exit 2 ;; esac
 [ -x "$BUILD/learner/copo_learner" ] && [ -x "$BUILD/actor/copo_actor" ] && [ -x "$BUILD/learner/copo_train" ] || bash "$ROOT/deploy/build.sh"
 if [ ${#SECURE[@]} -gt 0 ] && [ ! -e "${SECURE[1]}" ]; then
   bash "$ROOT/deploy/security/make_certs.sh" "${SECURE[1]}" >&2
@@ -85,7 +88,7 @@ else
     || { echo "train.sh: the config $CONFIG with the given --set does not check (above)" >&2; exit 2; }
   CONFIG="$RUN_DIR/config.pbtxt"
 fi
-LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG" "${SECURE[@]}")
+LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --domain "$DOMAIN" --max-policy-lag "$LAG" --transport "$TRANSPORT" "${SECURE[@]}")
 [ "$LAG" -eq 0 ] && LEARNER_ARGS+=(--sync-actors "$ACTORS")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
 [ "$SNAPSHOT" -gt 0 ] && LEARNER_ARGS+=(--snapshot-every "$SNAPSHOT")
@@ -110,7 +113,7 @@ LEARNER=$!
 PIDS+=("$LEARNER")
 for ((k = 0; k < ACTORS; k++)); do
   "$BUILD/actor/copo_actor" --config "$CONFIG" --actor-id "$k" --run-id "$RUN_ID" --domain "$DOMAIN" \
-    --fragment-length "$FRAGMENT" --scenes "$SCENES" --learner-timeout 60 "${SECURE[@]}" >> "$RUN_DIR/actor$k.log" 2>&1 &
+    --fragment-length "$FRAGMENT" --scenes "$SCENES" --learner-timeout 60 --transport "$TRANSPORT" "${SECURE[@]}" >> "$RUN_DIR/actor$k.log" 2>&1 &
   PIDS+=($!)
 done
 status=0

@@ -49,7 +49,7 @@ add_executable(copo_wire_tests wire_format_test.cpp batch_assembler_test.cpp)
 target_link_libraries(copo_wire_tests PRIVATE copo_wire copo_gate copo_learner_core GTest::gtest_main)
 gtest_discover_tests(copo_wire_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(copo_dds_tests dds_loopback_test.cpp shm_space_unit_test.cpp)
+add_executable(copo_dds_tests dds_loopback_test.cpp dds_interface_test.cpp shm_space_unit_test.cpp)
 target_link_libraries(copo_dds_tests PRIVATE copo_heartbeat copo_wire copo_learner_core GTest::gtest_main)
 target_compile_definitions(copo_dds_tests PRIVATE COPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # DDS tests run one at a time: concurrent participants on one machine compete for the same
@@ -71,6 +71,9 @@ endforeach()
 # Needs root for network namespaces; reports SKIPPED (exit 77) otherwise.
 add_test(NAME multihost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(multihost PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# The ss part runs anywhere; the other-namespace part needs root, else SKIPPED (77).
+add_test(NAME closed_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/closed_local_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(closed_local PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 # Needs root for mount namespaces (a private tmpfs at /dev/shm); SKIPPED (77) otherwise.
 add_test(NAME shm_space COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shm_space_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(shm_space PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
@@ -83,6 +86,9 @@ set_tests_properties(sweep_report PROPERTIES TIMEOUT 600)
 # A hostile peer for tests/hostile_test.sh: malformed and forged fragments.
 add_executable(copo_inject copo_inject.cpp)
 target_link_libraries(copo_inject PRIVATE copo_heartbeat copo_wire CLI11::CLI11)
+# The fault tests' cleanup: the dead files of one domain (tests leave /dev/shm as they found it).
+add_executable(copo_shm_clean copo_shm_clean.cpp)
+target_link_libraries(copo_shm_clean PRIVATE copo_dds CLI11::CLI11)
 add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # DDS Security: deploy/security/make_certs.sh, a secured run, intruders with no / foreign / actor

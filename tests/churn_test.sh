@@ -6,17 +6,19 @@
 #  - the learner's accounting adds up: received = trained + rejected + unfinished batch;
 #  - no sequence gaps: nothing any incarnation sent between two received fragments was lost;
 #  - each final incarnation's "sent N" equals what the learner received from it;
-#  - training went on through every restart (iterations after the last one).
+#  - training went on through every restart (iterations after the last one);
+#  - /dev/shm holds no Fast DDS file afterwards that it did not hold before.
 # Usage: tests/churn_test.sh ROOT BUILD [DURATION_S] [PERIOD_S]
 set -uo pipefail
 ROOT="$1" BUILD="$2" DURATION="${3:-600}" PERIOD="${4:-60}"
 source "$ROOT/tests/dist_test_lib.sh"
 TMP="$(mktemp -d)"
 PIDS=()
-trap 'kill -KILL "${PIDS[@]}" 2>/dev/null; wait 2>/dev/null; rm -rf "$TMP"' EXIT
+DOMAIN=$((10 + $$ % 20)) RUN="churn-$$"
+trap 'kill -KILL "${PIDS[@]}" 2>/dev/null; wait 2>/dev/null; "$BUILD/tests/copo_shm_clean" --domain "$DOMAIN" > /dev/null; rm -rf "$TMP"' EXIT
 fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -20 "$f"; done; exit 1; }
 small_config "$TMP/small.pbtxt"
-DOMAIN=$((10 + $$ % 20)) RUN="churn-$$"
+shm_files > "$TMP/shm_before"
 "$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/run" --run-id "$RUN" \
   --domain "$DOMAIN" --steps 1000000000 --checkpoint-every 20 > "$TMP/learner.log" 2>&1 &
 LEARNER=$!
@@ -65,5 +67,6 @@ for k in 0 1 2; do
   got=$(sed -n "s/.*actor $k incarnation $inc: \([0-9]*\) fragments received.*/\1/p" "$L")
   [ "$got" = "$sent" ] || fail "actor $k ($inc): sent $sent, the learner received '${got}'"
 done
-echo "churn test passed: $restarts restarts in ${DURATION}s, $(grep -c "incarnation .*fragments received" "$L") incarnations," \
+shm_as_found "$TMP/shm_before" "$DOMAIN" || fail "/dev/shm not left as found after $restarts kills -9"
+echo "churn test passed: /dev/shm left as found; $restarts restarts in ${DURATION}s, $(grep -c "incarnation .*fragments received" "$L") incarnations," \
   "$(grep "fragment accounting:" "$L" | sed 's/.*accounting: //'), 0 gaps"

@@ -23,6 +23,19 @@ rows_at_least() { [ -f "$1" ] && [ $(($(wc -l < "$1") - 1)) -ge "$2" ]; }
 
 # Fast DDS files in /dev/shm (participants that were not deleted leave some).
 shm_count() { ls /dev/shm 2>/dev/null | grep -c fastrtps || true; }
+shm_files() { ls /dev/shm 2>/dev/null | grep '^fastrtps_' | sort || true; }
+
+# shm_as_found BEFORE DOMAIN...: once every process of the test has ended, removes what the dead
+# left (segments, and the ports of the test's domains, with $BUILD/tests/copo_shm_clean) and
+# checks that /dev/shm holds no Fast DDS file that it did not hold before (BEFORE: a file with
+# the output of shm_files at the start). Kills -9 leave files; a test must not leave them.
+shm_as_found() {
+  local before="$1" d left
+  shift
+  for d in "$@"; do "$BUILD/tests/copo_shm_clean" --domain "$d" > /dev/null || return 1; done
+  left=$(comm -13 "$before" <(shm_files) | tr '\n' ' ')
+  [ -z "$left" ] || { echo "FAIL: the test left these in /dev/shm: $left"; return 1; }
+}
 
 small_config() {
   cat > "$1" <<'CFG'
@@ -53,3 +66,6 @@ train_with_all() {
   [ -f "$csv" ] && base=$(($(wc -l < "$csv") - 1))
   wait_for 120 "$rows iterations after all actors were up" rows_at_least "$csv" $((base + rows))
 }
+
+# json_field FILE KEY: KEY of the last JSON line in FILE (copo_inject --probe prints one).
+json_field() { python3 -c 'import json,sys; print([json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")][-1][sys.argv[2]])' "$1" "$2"; }

@@ -6,14 +6,17 @@
 #  2. kill -9 of the learner: the actors pause; the learner restarted with --resume continues
 #     from its last complete checkpoint (iterations go on), a torn temporary file next to it is
 #     ignored, and the paused actors resume sampling for it.
+# Afterwards /dev/shm holds no Fast DDS file it did not hold before (the killed processes' files
+# are removed, those of the test's domain only).
 set -uo pipefail
 ROOT="$1" BUILD="$2"
 source "$ROOT/tests/dist_test_lib.sh"
 TMP="$(mktemp -d)"
 PIDS=()
-trap 'kill -KILL "${PIDS[@]}" 2>/dev/null; wait 2>/dev/null; fastdds shm clean > /dev/null 2>&1; rm -rf "$TMP"' EXIT
-small_config "$TMP/small.pbtxt"
 DOMAIN=$((30 + $$ % 20)) RUN="fault-$$"
+trap 'kill -KILL "${PIDS[@]}" 2>/dev/null; wait 2>/dev/null; "$BUILD/tests/copo_shm_clean" --domain "$DOMAIN" > /dev/null; rm -rf "$TMP"' EXIT
+small_config "$TMP/small.pbtxt"
+shm_files > "$TMP/shm_before"
 fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "== $f"; tail -15 "$f"; done; exit 1; }
 start_learner() {
   "$BUILD/learner/copo_learner" --config "$TMP/small.pbtxt" --run-dir "$TMP/run" --run-id "$RUN" \
@@ -64,4 +67,5 @@ next=$(csv_column "$TMP/run/progress.csv" iteration | sed -n "$((rows + 1))p")
 kill -TERM "$LEARNER" "${ACTOR[0]}" "${ACTOR[1]}"
 for p in "$LEARNER" "${ACTOR[0]}" "${ACTOR[1]}"; do wait "$p" || fail "a process did not exit 0 on SIGTERM"; done
 grep -q "rejected [0-9]* fragments: malformed" "$TMP/learner.log" && fail "a partial fragment was seen"
-echo "fault test passed: actor killed and restarted, learner killed and resumed at iteration $resumed_at"
+shm_as_found "$TMP/shm_before" "$DOMAIN" || fail "/dev/shm not left as found"
+echo "fault test passed: actor killed and restarted, learner killed and resumed at iteration $resumed_at; /dev/shm left as found"

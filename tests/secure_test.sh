@@ -36,17 +36,16 @@ probe() {  # probe NAME ARGS...: JSON of copo_inject --probe into $TMP/NAME.json
   timeout 60 "$BUILD/tests/copo_inject" --config "$TMP/small.pbtxt" --run-id "$RUN" --domain "$DOMAIN" \
     --probe 4 "$@" > "$TMP/$name.json" 2> "$TMP/$name.log" || fail "probe $name failed"
 }
-field() { python3 -c 'import json,sys; print([json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")][-1][sys.argv[2]])' "$1" "$2"; }
 probe open
 probe other_ca --secure "$TMP/other"
 probe actor_forger --secure "$TMP/sec" --secure-role actor --forge-policy
 for name in open other_ca; do
-  [ "$(field "$TMP/$name.json" policies_received)" = 0 ] || fail "$name read policies"
-  [ "$(field "$TMP/$name.json" fragment_readers_matched)" = 0 ] || fail "$name reached the learner's fragment reader"
+  [ "$(json_field "$TMP/$name.json" policies_received)" = 0 ] || fail "$name read policies"
+  [ "$(json_field "$TMP/$name.json" fragment_readers_matched)" = 0 ] || fail "$name reached the learner's fragment reader"
 done
-[ "$(field "$TMP/actor_forger.json" policy_writer)" = refused ] || fail "an actor identity could publish policies"
-[ "$(field "$TMP/actor_forger.json" policies_received)" -gt 0 ] || fail "control: a genuine actor identity read no policy"
-[ "$(field "$TMP/actor_forger.json" fragment_readers_matched)" -ge 1 ] || fail "control: a genuine actor identity matched no learner"
+[ "$(json_field "$TMP/actor_forger.json" policy_writer)" = refused ] || fail "an actor identity could publish policies"
+[ "$(json_field "$TMP/actor_forger.json" policies_received)" -gt 0 ] || fail "control: a genuine actor identity read no policy"
+[ "$(json_field "$TMP/actor_forger.json" fragment_readers_matched)" -ge 1 ] || fail "control: a genuine actor identity matched no learner"
 rows=$(($(wc -l < "$TMP/run/progress.csv") - 1))
 wait_for 60 "2 more iterations after the probes" rows_at_least "$TMP/run/progress.csv" $((rows + 2)) || fail "training stopped"
 kill -TERM "$LEARNER"

@@ -106,5 +106,23 @@ TEST(ShmSpace, OnlyTheFilesOfDeadOwnersAreRemoved) {
   EXPECT_FALSE(d.has("fastrtps_fedcba9876543210"));
 }
 
+TEST(ShmSpace, PortsOfOneDomainOnly) {
+  TempDir d;
+  d.file("fastrtps_port7411");  // domain 0 (7400..7649)
+  d.file("fastrtps_port7649");  // domain 0, its last port
+  d.file("fastrtps_port7650");  // domain 1
+  d.file("fastrtps_port7661_sl");
+  d.file("fastrtps_port7661");  // domain 1, lock file unheld
+  d.file("fastrtps_portx");     // not a port number: left alone
+  const ShmCleanup c = remove_dead_shm_files(d.path.string(), 0.0, true, 1);
+  EXPECT_EQ(c.ports, 2);
+  EXPECT_TRUE(d.has("fastrtps_port7411"));
+  EXPECT_TRUE(d.has("fastrtps_port7649"));
+  EXPECT_FALSE(d.has("fastrtps_port7650"));
+  EXPECT_FALSE(d.has("fastrtps_port7661"));
+  EXPECT_FALSE(d.has("fastrtps_port7661_sl"));
+  EXPECT_TRUE(d.has("fastrtps_portx"));
+}
+
 }  // namespace
 }  // namespace copo::dds

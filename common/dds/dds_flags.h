@@ -22,6 +22,10 @@ inline void add_dds_flags(CLI::App& app, DdsFlags& f) {
   app.add_option("--peers", f.options.peers,
                  "static discovery peers, IP or IP:PORT (comma separated); no multicast")
       ->delimiter(',');
+  app.add_option("--interface", f.options.interface_address,
+                 "IPv4 address of the one interface UDP binds to and announces, or 'any'; "
+                 "default: 127.0.0.1 (closed to the network) unless --discovery-server or "
+                 "--peers is given, then any");
   app.add_option("--dds-profile", f.options.profile_file,
                  "participant QoS from this XML profile (deploy/dds/copo_profiles.xml)");
   app.add_option("--secure", f.options.secure_dir,

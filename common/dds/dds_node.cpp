@@ -31,6 +31,22 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
       spdlog::debug("[fastdds] {}", entry.message);
       return;
     }
+    // A reader of another vendor on the domain (Cyclone DDS, tried) makes 2.9.1 log this about
+    // a thousand times a run: a writer whose matched readers have different entity ids sends its
+    // DATA_FRAGs to ENTITYID_UNKNOWN, and our best-effort readers see fragments of a writer they
+    // never matched. Harmless; shown at the 1st, 10th, 100th, ... occurrence only.
+    if (entry.message.find("DATA_FRAG from unknown writer") != std::string::npos) {
+      const long n = ++unknown_writer_frags_;
+      if (!is_power_of_ten(n)) {
+        spdlog::debug("[fastdds] {}", entry.message);
+        return;
+      }
+      spdlog::warn(
+          "[fastdds] {} (occurrence {}; shown at 1, 10, 100, ...: fragments addressed to another "
+          "vendor's reader on the domain, harmless)",
+          entry.message, n);
+      return;
+    }
     const std::string text = std::string("[fastdds ") +
                              (entry.context.category ? entry.context.category : "") + "] " +
                              entry.message;
@@ -39,9 +55,18 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
     else
       spdlog::warn("{}", text);
   }
+
+ private:
+  std::atomic<long> unknown_writer_frags_{0};
 };
 
 }  // namespace
+
+bool is_power_of_ten(long n) {
+  if (n < 1) return false;
+  while (n % 10 == 0) n /= 10;
+  return n == 1;
+}
 
 void route_fastdds_log_to_spdlog() {
   static std::once_flag once;
@@ -87,6 +112,18 @@ void parse_ipv4_endpoint(const std::string& text, const std::string& what, std::
       throw DdsError(what + ": port '" + p + "' in '" + text + "' is not in 1..65535");
     *port = std::stoi(p);
   }
+}
+
+std::string bound_interface(const DdsOptions& o) {
+  if (o.interface_address.empty())
+    return o.discovery_server.empty() && o.peers.empty() ? "127.0.0.1" : "";
+  if (o.interface_address == "any") return "";
+  std::string ip;
+  int port = 0;
+  parse_ipv4_endpoint(o.interface_address, "--interface", &ip, &port);
+  if (port != 0)
+    throw DdsError("--interface: '" + o.interface_address + "' takes an address, not a port");
+  return ip;
 }
 
 int first_unused_participant_id(int domain, int max_id, const std::string& shm_dir_prefix,
@@ -157,11 +194,22 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
   route_fastdds_log_to_spdlog();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;  // built here, not read from the factory defaults
+  const std::string interface = bound_interface(o);
   if (!o.profile_file.empty()) {
     if (factory->load_XML_profiles_file(o.profile_file) != ReturnCode_t::RETCODE_OK)
       throw DdsError("DDS: cannot load the XML profiles in " + o.profile_file);
     if (factory->get_participant_qos_from_profile(o.profile_name, pqos) != ReturnCode_t::RETCODE_OK)
       throw DdsError("DDS: no participant profile '" + o.profile_name + "' in " + o.profile_file);
+    // The profile's UDP transports are kept to the interface too, unless it names its own.
+    for (auto& t : pqos.transport().user_transports)
+      if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t))
+        if (u->interfaceWhiteList.empty() && !interface.empty())
+          u->interfaceWhiteList.push_back(interface);
+    if (pqos.transport().use_builtin_transports && !interface.empty())
+      spdlog::warn(
+          "DDS: the profile {} uses the built-in transports, which bind every interface; "
+          "--interface {} does not apply to them",
+          o.profile_file, interface);
   } else {
     pqos.name("copo");
     pqos.transport().use_builtin_transports = false;
@@ -198,6 +246,9 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
       udp->receiveBufferSize = 4 * 1024 * 1024;
       // Static peers: ids 0..15 of each are tried (a restarted process may take a higher id).
       udp->maxInitialPeersRange = 16;
+      // One interface: every socket binds to it, only its address is announced, and the
+      // multicast group is joined there alone (on loopback, no LAN host can see the run).
+      if (!interface.empty()) udp->interfaceWhiteList.push_back(interface);
       pqos.transport().user_transports.push_back(udp);
     }
   }

@@ -47,6 +47,11 @@ struct DdsOptions {
   // unicast; without a port the domain's well-known ports of the first participants are tried).
   std::string discovery_server;
   std::vector<std::string> peers;
+  // The one network interface UDP binds to and announces: an IPv4 address of this host, "any"
+  // (every interface, multicast discovery on the LAN), or empty: loopback (127.0.0.1) when no
+  // discovery server and no peers are given (a single-host run is closed to the network),
+  // else any. See bound_interface().
+  std::string interface_address;
   // Participant QoS from an XML profile (deploy/dds/copo_profiles.xml) instead of the built-in
   // settings; the options above still apply on top.
   std::string profile_file;
@@ -67,9 +72,15 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The address UDP is restricted to under `o`: "127.0.0.1", another IPv4 address, or "" for
+// every interface. Throws DdsError naming --interface when it is neither an address nor "any".
+std::string bound_interface(const DdsOptions& o);
+
 // Installs (once per process) a Fast DDS log consumer that forwards Warnings and Errors to
-// spdlog, and sets Fast DDS's verbosity to Warning.
+// spdlog, and sets Fast DDS's verbosity to Warning. Known-harmless floods are demoted to debug
+// (or, for "DATA_FRAG from unknown writer", shown at the 1st, 10th, 100th, ... occurrence).
 void route_fastdds_log_to_spdlog();
+bool is_power_of_ten(long n);  // 1, 10, 100, ...: when a repeated message is shown
 
 // Why a participant never reuses the ports of a killed one: Fast DDS 2.9.1 picks the first
 // participant id whose ports open, and opens the shared-memory port of a process killed with

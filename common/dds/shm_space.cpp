@@ -46,7 +46,8 @@ uint64_t remove_file(const std::string& path) {
 
 }  // namespace
 
-ShmCleanup remove_dead_shm_files(const std::string& dir, double min_age_s, bool remove_ports) {
+ShmCleanup remove_dead_shm_files(const std::string& dir, double min_age_s, bool remove_ports,
+                                 int ports_of_domain) {
   ShmCleanup out;
   DIR* d = ::opendir(dir.c_str());
   if (!d) return out;
@@ -62,6 +63,12 @@ ShmCleanup remove_dead_shm_files(const std::string& dir, double min_age_s, bool 
     // Ports stay: a dead process's port files are how the next process knows not to take its
     // participant id, whose reuse Fast DDS 2.9.1 gets wrong (dds_node.h). They are 52 KB each.
     if (port && !remove_ports) continue;
+    if (port && ports_of_domain >= 0) {
+      const std::string digits = base.substr(std::string("fastrtps_port").size());
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long n = std::stol(digits), first = 7400 + 250L * ports_of_domain;
+      if (n < first || n >= first + 250) continue;
+    }
     if (lock_file) {
       // A lock file: its segment or port is dead when nobody holds any of its locks.
       if (old_file_size(p + name, min_age_s) < 0) continue;

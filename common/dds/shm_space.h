@@ -20,8 +20,11 @@ struct ShmCleanup {
 // participant id (the Fast DDS 2.9.1 reuse race, dds_node.h). Files younger than `min_age_s`
 // are left alone: a process that is starting may not hold its lock yet. Never touches a file
 // whose lock is held.
+// `ports_of_domain` >= 0 limits the ports removed to that DDS domain's (7400 + 250 d and the
+// 250 above): a test that killed its processes cleans up after itself without touching the
+// ports that guard another domain's participant ids.
 ShmCleanup remove_dead_shm_files(const std::string& dir = "/dev/shm", double min_age_s = 10.0,
-                                 bool remove_ports = false);
+                                 bool remove_ports = false, int ports_of_domain = -1);
 
 struct ShmChoice {
   bool use = false;  // false: shared memory off (UDP only)
