@@ -161,10 +161,17 @@ std::vector<pid_t> spawn_senders(const Args& a, const std::string& phase, int co
                                      std::to_string(a.dds.options.domain),
                                      "--transport",
                                      a.dds.transport};
-    if (!a.dds.options.secure_dir.empty()) {
-      args.push_back("--secure");
-      args.push_back(a.dds.options.secure_dir);
-    }
+    // The senders join exactly as the receiver does (a loopback-only sender cannot reach a
+    // receiver that announces only its LAN address).
+    auto pass = [&](const char* flag, const std::string& value) {
+      if (value.empty()) return;
+      args.push_back(flag);
+      args.push_back(value);
+    };
+    pass("--secure", a.dds.options.secure_dir);
+    pass("--interface", a.dds.options.interface_address);
+    pass("--discovery-server", a.dds.options.discovery_server);
+    for (const std::string& peer : a.dds.options.peers) pass("--peers", peer);
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
     argv.push_back(nullptr);
