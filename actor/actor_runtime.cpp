@@ -1,10 +1,7 @@
 #include "actor/actor_runtime.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
-#include <random>
 
 #include "actor/run_endpoint.h"
 #include "actor/sampler.h"
@@ -39,7 +36,10 @@ ActorSummary Actor::run() {
   nn::set_matmul_threads(1);
   // Listeners before the endpoint: they outlive its node.
   dds::QueueReader<wire::PolicyUpdate> policies(4);
-  RunEndpoint ep(s.dds, s.run_id, digest_, wire::ACTOR, s.actor_id);
+  ActorSummary out;
+  // A restarted actor is a new sender: its sequence numbers start again under a new incarnation.
+  out.incarnation = new_incarnation();
+  RunEndpoint ep(s.dds, s.run_id, digest_, wire::ACTOR, s.actor_id, out.incarnation);
   ep.node().create_reader(ep.policy_topic(), dds::TopicKind::kLatest, &policies);
   auto* writer = ep.node().create_writer(ep.fragment_topic(), dds::TopicKind::kStream);
   PeerMonitor& peers = ep.peers();
@@ -49,12 +49,8 @@ ActorSummary Actor::run() {
       "for the first policy",
       s.actor_id, s.run_id, ep.options().domain, sampler.num_envs(), fragment_length);
 
-  ActorSummary out;
   uint64_t& version = out.policy_version;
   uint64_t& sequence = out.fragments_sent;
-  // A restarted actor is a new sender: its sequence numbers start again under a new incarnation.
-  out.incarnation =
-      (uint64_t(std::random_device{}()) << 32) ^ std::random_device{}() ^ uint64_t(::getpid());
   bool have_policy = false, learner_up = false;
   actor::SendCredit credit(double(c_batch) / fragment_length, s.run_ahead);
   auto actors_alive = [&] { return peers.alive(wire::ACTOR, std::chrono::seconds(3)); };
@@ -149,9 +145,12 @@ ActorSummary Actor::run() {
       ++sequence;
       credit.sent();
       env_steps += b.env_steps;
-      heartbeat.set_fragments_sent(sequence);
-      heartbeat.set_env_steps_per_s(env_steps /
-                                    std::chrono::duration<double>(Clock::now() - start).count());
+      const double rate = env_steps / std::chrono::duration<double>(Clock::now() - start).count();
+      heartbeat.update([&](wire::Heartbeat& h) {
+        h.fragments_sent(sequence);
+        h.env_steps(static_cast<uint64_t>(env_steps));
+        h.env_steps_per_s(rate);
+      });
     }
   }
   // Sent means delivered: wait (bounded) until the learner has acknowledged every fragment.

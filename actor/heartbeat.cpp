@@ -1,18 +1,34 @@
 #include "actor/heartbeat.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <random>
 
 namespace copo::learner {
 
 using Clock = std::chrono::steady_clock;
 
+uint64_t new_incarnation() {
+  std::random_device rd;
+  return (uint64_t(rd()) << 32) ^ rd() ^ uint64_t(::getpid());
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
 HeartbeatPublisher::HeartbeatPublisher(eprosima::fastdds::dds::DataWriter* writer,
                                        const wire::Heartbeat& base,
                                        std::chrono::milliseconds period)
-    : writer_(writer), base_(base), period_(period) {
-  base_.schema_version(wire::kSchemaVersion);
+    : writer_(writer), period_(period), state_(base) {
+  state_.schema_version(wire::kSchemaVersion);
+  if (state_.host().empty()) state_.host(host_name().substr(0, 64));
+  if (state_.pid() == 0) state_.pid(static_cast<uint32_t>(::getpid()));
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -26,11 +42,11 @@ HeartbeatPublisher::~HeartbeatPublisher() {
 }
 
 void HeartbeatPublisher::send(bool finished) {
-  wire::Heartbeat h = base_;
-  h.policy_version(version_.load());
-  h.fragments_sent(fragments_.load());
-  h.env_steps_per_s(rate_.load());
-  h.busy_fraction(busy_.load());
+  wire::Heartbeat h;
+  {
+    std::lock_guard<std::mutex> lock(state_mu_);
+    h = state_;
+  }
   h.finished(finished);
   writer_->write(&h);  // best effort: the next one replaces a lost one
 }

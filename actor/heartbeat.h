@@ -18,20 +18,39 @@
 
 namespace copo::learner {
 
+// A random number per process (mixed with the pid): tells a restarted process from the old one.
+uint64_t new_incarnation();
+// This machine's host name ("" when unknown).
+std::string host_name();
+
 class HeartbeatPublisher {
  public:
-  // `base` fills the fixed fields (run id, role, id, config digest); the publisher keeps
-  // writing until destroyed or finish() is called.
+  // `base` fills the fixed fields (run id, role, id, config digest, incarnation); the host name
+  // and pid are filled here. The publisher keeps writing until destroyed or finish() is called.
   HeartbeatPublisher(eprosima::fastdds::dds::DataWriter* writer, const wire::Heartbeat& base,
                      std::chrono::milliseconds period = std::chrono::milliseconds(500));
   ~HeartbeatPublisher();
   HeartbeatPublisher(const HeartbeatPublisher&) = delete;
   HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
 
-  void set_policy_version(uint64_t v) { version_ = v; }
-  void set_fragments_sent(uint64_t n) { fragments_ = n; }
-  void set_env_steps_per_s(double r) { rate_ = r; }
-  void set_busy_fraction(double f) { busy_ = f; }
+  void set_policy_version(uint64_t v) {
+    update([&](wire::Heartbeat& h) { h.policy_version(v); });
+  }
+  void set_fragments_sent(uint64_t n) {
+    update([&](wire::Heartbeat& h) { h.fragments_sent(n); });
+  }
+  void set_env_steps_per_s(double r) {
+    update([&](wire::Heartbeat& h) { h.env_steps_per_s(r); });
+  }
+  void set_busy_fraction(double f) {
+    update([&](wire::Heartbeat& h) { h.busy_fraction(f); });
+  }
+  // Edits the fields sent from now on, from any thread (the learner's progress, the actor's).
+  template <typename Edit>
+  void update(Edit edit) {
+    std::lock_guard<std::mutex> lock(state_mu_);
+    edit(state_);
+  }
   // Stops the thread and sends a last heartbeat with `finished` set several times (the topic is
   // best-effort), so that actors learn the run is over rather than that the learner is gone.
   void finish();
@@ -41,10 +60,9 @@ class HeartbeatPublisher {
   void loop();
 
   eprosima::fastdds::dds::DataWriter* writer_;
-  wire::Heartbeat base_;
   std::chrono::milliseconds period_;
-  std::atomic<uint64_t> version_{0}, fragments_{0};
-  std::atomic<double> rate_{0.0}, busy_{0.0};
+  std::mutex state_mu_;
+  wire::Heartbeat state_;  // the next heartbeat
   std::mutex mu_;
   std::condition_variable cv_;
   bool stopping_ = false;

@@ -7,7 +7,7 @@ namespace copo::learner {
 using eprosima::fastdds::dds::TypeSupport;
 
 RunEndpoint::RunEndpoint(dds::DdsOptions o, const std::string& run_id, uint64_t digest,
-                         wire::Role role, long id)
+                         wire::Role role, long id, uint64_t incarnation)
     : peers_(run_id, digest) {
   o.partition = run_id;
   node_ = std::make_unique<dds::DdsNode>(o);
@@ -18,6 +18,7 @@ RunEndpoint::RunEndpoint(dds::DdsOptions o, const std::string& run_id, uint64_t 
   me.role(role);
   me.id(id);
   me.config_digest(digest);
+  me.incarnation(incarnation);
   heartbeat_ = std::make_unique<HeartbeatPublisher>(
       node_->create_writer(topic, dds::TopicKind::kStatus), me);
   fragments_ =

@@ -15,9 +15,9 @@ namespace copo::learner {
 
 class RunEndpoint {
  public:
-  // `options.partition` is set to the run id.
+  // `options.partition` is set to the run id; `incarnation` goes into every heartbeat.
   RunEndpoint(dds::DdsOptions options, const std::string& run_id, uint64_t config_digest,
-              wire::Role role, long id);
+              wire::Role role, long id, uint64_t incarnation);
   dds::DdsNode& node() { return *node_; }
   PeerMonitor& peers() { return peers_; }
   HeartbeatPublisher& heartbeat() { return *heartbeat_; }

@@ -21,6 +21,13 @@ target_link_libraries(copo_train PRIVATE copo_learner_core CLI11::CLI11)
 add_executable(copo_learner copo_learner_main.cpp)
 target_link_libraries(copo_learner PRIVATE copo_learner_runtime CLI11::CLI11)
 
+# copo_monitor: a read-only view of a run from its heartbeats (learner/run_monitor.h); no trainer.
+add_library(copo_run_monitor STATIC run_monitor.cpp)
+target_include_directories(copo_run_monitor PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(copo_run_monitor PUBLIC copo_idl copo_dds)
+add_executable(copo_monitor copo_monitor_main.cpp)
+target_link_libraries(copo_monitor PRIVATE copo_run_monitor copo_common CLI11::CLI11)
+
 # Evaluation of trained populations (success, crash, ... per episode; mixed with IDM vehicles).
 add_library(copo_population_eval STATIC population_eval.cpp)
 target_link_libraries(copo_population_eval PUBLIC copo_learner_core copo_render_lib)

@@ -22,7 +22,10 @@ bool BatchAssembler::offer(const wire::TrajectoryFragment& f, long current) {
   const std::string reason = gate_.check(f, current, steps_by_actor_, &p.batch);
   if (!reason.empty()) {
     gate_.reject(reason, f);
-    if (ActorAccount* a = account(actor)) ++a->rejected;
+    if (ActorAccount* a = account(actor)) {
+      ++a->rejected;
+      ++a->rejected_by_reason[reason];
+    }
     return false;
   }
   p.actor = actor;
@@ -71,6 +74,26 @@ void BatchAssembler::drain(const wire::TrajectoryFragment& f, long current) {
     gate_.reject(reason, f);
   else
     ++unfinished_;
+}
+
+std::vector<wire::RejectCount> BatchAssembler::reject_counts(size_t max,
+                                                             const std::set<long>& first) const {
+  std::vector<wire::RejectCount> all;
+  for (const auto& [actor, a] : accounts_)
+    for (const auto& [reason, n] : a.rejected_by_reason) {
+      wire::RejectCount r;
+      r.actor_id(static_cast<int32_t>(actor));
+      r.reason(reason);
+      r.count(static_cast<uint64_t>(n));
+      all.push_back(std::move(r));
+    }
+  auto rank = [&](const wire::RejectCount& r) {
+    return std::make_pair(first.count(r.actor_id()) == 0, -static_cast<int64_t>(r.count()));
+  };
+  std::stable_sort(all.begin(), all.end(),
+                   [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+  if (all.size() > max) all.resize(max);
+  return all;
 }
 
 std::vector<std::string> BatchAssembler::report(long dropped, long still_queued) const {

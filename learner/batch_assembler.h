@@ -5,6 +5,7 @@
 // Every fragment received is accounted for: trained on, rejected (by reason and by actor), or
 // left in an unfinished batch or drained at the end.
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace copo::learner {
 
 struct ActorAccount {
   long trained = 0, rejected = 0;
+  std::map<std::string, long> rejected_by_reason;
 };
 
 class BatchAssembler {
@@ -42,6 +44,9 @@ class BatchAssembler {
   const FragmentGate& gate() const { return gate_; }
   // Per actor id; bounded: a flood of made-up ids is not remembered past 4096.
   const std::map<long, ActorAccount>& accounts() const { return accounts_; }
+  // At most `max` (actor, reason) reject counts for the heartbeat: actors in `first` (those
+  // alive) before the others, then the largest counts first.
+  std::vector<wire::RejectCount> reject_counts(size_t max, const std::set<long>& first) const;
   // The end-of-run report: rejects by reason, per actor, per sender, the accounting line.
   std::vector<std::string> report(long dropped, long still_queued) const;
 

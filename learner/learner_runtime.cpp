@@ -1,7 +1,9 @@
 #include "learner/learner_runtime.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include "actor/run_endpoint.h"
 #include "actor/wire_format.h"
@@ -42,7 +44,7 @@ void Learner::run() {
   // Listeners before the endpoint: they outlive its node. Flow control is the actors' credit; a
   // queue that fills anyway (actors that ignore it) drops its oldest fragments, counted.
   dds::QueueReader<wire::TrajectoryFragment> inbox(64);
-  RunEndpoint ep(s.dds, s.run_id, digest_, wire::LEARNER, 0);
+  RunEndpoint ep(s.dds, s.run_id, digest_, wire::LEARNER, 0, new_incarnation());
   ep.node().create_reader(ep.fragment_topic(), dds::TopicKind::kStream, &inbox);
   auto* policy_writer = ep.node().create_writer(ep.policy_topic(), dds::TopicKind::kLatest);
   PeerMonitor& peers = ep.peers();
@@ -85,6 +87,39 @@ void Learner::run() {
   BatchAssembler assembler(gs, batch_steps);
   Batch batch;
   auto last_wait_log = Clock::now();
+  // The heartbeat's progress for copo_monitor: shares of the wall-clock since this process
+  // started (idle: waiting for fragments; busy: the rest, as progress.csv's learner_busy_s), its
+  // rate; the last iteration's success and LCF; the gate's rejects (Heartbeat.rejects holds 12).
+  const auto run_from = Clock::now();
+  const long steps_from = trainer.env_steps();
+  double total_idle_s = 0, total_busy_s = 0;
+  constexpr size_t kHeartbeatRejects = 12;
+  auto report_progress = [&](double idle_now_s, const IterationStats* st) {
+    const double wall_s =
+        std::max(1e-9, std::chrono::duration<double>(Clock::now() - run_from).count());
+    const int actors_alive = peers.alive(wire::ACTOR, actor_timeout);
+    std::set<long> alive;
+    if (st)
+      for (const PeerStatus& p : peers.peers())
+        if (p.role == wire::ACTOR && Clock::now() - p.last_heard <= actor_timeout)
+          alive.insert(p.id);
+    ep.heartbeat().update([&](wire::Heartbeat& h) {
+      h.env_steps(static_cast<uint64_t>(trainer.env_steps()));
+      h.target_env_steps(static_cast<uint64_t>(c.max_env_steps));
+      h.env_steps_per_s((trainer.env_steps() - steps_from) / wall_s);
+      h.queued_fragments(static_cast<uint32_t>(inbox.size()));
+      h.actors_alive(static_cast<uint32_t>(actors_alive));
+      h.idle_fraction((total_idle_s + idle_now_s) / wall_s);
+      h.busy_fraction(total_busy_s / wall_s);
+      if (!st) return;
+      h.success_rate(st->metrics.ended.rate(sim::Termination::kSuccess));
+      h.lcf_mean_deg(st->lcf_mean_deg);
+      h.lcf_std_deg(st->lcf_std_deg);
+      h.rejected(static_cast<uint64_t>(assembler.rejected()));
+      h.rejects(assembler.reject_counts(kHeartbeatRejects, alive));
+    });
+  };
+  report_progress(0, nullptr);
   while (trainer.env_steps() < c.max_env_steps && !stopping()) {
     double idle_s = 0;
     const auto iteration_from = Clock::now();
@@ -93,6 +128,7 @@ void Learner::run() {
       const auto wait_from = Clock::now();
       auto f = inbox.pop(200ms);
       idle_s += std::chrono::duration<double>(Clock::now() - wait_from).count();
+      report_progress(idle_s, nullptr);
       if (f) {
         assembler.offer(*f, trainer.iteration());
       } else if (Clock::now() - last_wait_log > 10s) {
@@ -119,6 +155,9 @@ void Learner::run() {
     x.busy_s = std::chrono::duration<double>(Clock::now() - iteration_from).count() - idle_s;
     x.actor_busy_fraction = peers.actor_busy_fraction(actor_timeout);
     output.iteration(trainer, st, x, before);
+    total_idle_s += idle_s;
+    total_busy_s += std::chrono::duration<double>(Clock::now() - iteration_from).count() - idle_s;
+    report_progress(0, &st);
   }
   output.final_checkpoint(trainer);
   // Tell the actors the run is over (they exit) rather than letting them think we crashed.

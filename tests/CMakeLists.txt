@@ -77,6 +77,13 @@ set_tests_properties(closed_local PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RE
 # Needs root for mount namespaces (a private tmpfs at /dev/shm); SKIPPED (77) otherwise.
 add_test(NAME shm_space COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shm_space_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(shm_space PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# copo_monitor: its view model from synthetic heartbeats, and live runs watched read-only (plain,
+# and under DDS Security with the monitor identity).
+add_executable(copo_monitor_tests run_monitor_test.cpp)
+target_link_libraries(copo_monitor_tests PRIVATE copo_run_monitor GTest::gtest_main)
+gtest_discover_tests(copo_monitor_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME monitor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(monitor PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # The transport benchmark runs (tiny sizes): it measures, this only checks that it works.
 add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/copo_transport_bench --json --senders 2 --fragments 4 --repeats 1 --rounds 5 --agents 10 --fragment-length 50)
 set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")

@@ -112,5 +112,31 @@ TEST(BatchAssembler, MadeUpActorIdsAreNotRememberedWithoutBound) {
   EXPECT_TRUE(a.accounting_adds_up());
 }
 
+// The heartbeat's reject counts (copo_monitor): per actor and reason, alive actors first, then
+// the largest counts, at most as many as asked for.
+TEST(BatchAssembler, RejectCountsByActorAndReasonAliveActorsFirst) {
+  Fixture fx;
+  BatchAssembler a(fx.settings(false), 1000);
+  wire::TrajectoryFragment foreign = fx.fragment(0, 0, nullptr, "another run");
+  for (int k = 0; k < 3; ++k) {
+    foreign.actor_id(100);  // a flood from a made-up id
+    a.offer(foreign, 0);
+  }
+  foreign.actor_id(1);
+  a.offer(foreign, 0);
+  EXPECT_TRUE(a.offer(fx.fragment(1, 0), 0));
+  EXPECT_FALSE(a.offer(fx.fragment(1, 0), 0));  // replayed
+  const auto all = a.reject_counts(12, {1});
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0].actor_id(), 1);  // alive: first, whatever its counts
+  EXPECT_EQ(all[1].actor_id(), 1);
+  EXPECT_EQ(all[2].actor_id(), 100);
+  EXPECT_EQ(all[2].reason(), "run id");
+  EXPECT_EQ(all[2].count(), 3u);
+  const auto largest = a.reject_counts(1, {});
+  ASSERT_EQ(largest.size(), 1u);
+  EXPECT_EQ(largest[0].actor_id(), 100);
+}
+
 }  // namespace
 }  // namespace copo::learner

@@ -308,6 +308,7 @@ TEST(Heartbeats, MonitorTracksPeersAndIgnoresOtherRuns) {
   actor.role(wire::ACTOR);
   actor.id(3);
   actor.config_digest(42);
+  actor.incarnation(0x1234);
   wire::Heartbeat stranger = actor;
   stranger.run_id("run-b");
   stranger.id(4);
@@ -324,11 +325,28 @@ TEST(Heartbeats, MonitorTracksPeersAndIgnoresOtherRuns) {
     const auto up = monitor.changes(1s);
     ASSERT_EQ(up.size(), 1u);
     EXPECT_EQ(up[0], "actor 3 up");
+    // Schema 4: the publisher fills the host name and pid; the incarnation is the caller's.
+    const auto heard = monitor.peers();
+    ASSERT_EQ(heard.size(), 1u);
+    EXPECT_EQ(heard[0].last.host(), learner::host_name());
+    EXPECT_EQ(heard[0].last.pid(), static_cast<uint32_t>(::getpid()));
+    EXPECT_EQ(heard[0].last.incarnation(), 0x1234u);
     EXPECT_FALSE(monitor.learner_finished());
     // The other run's and other config's heartbeats may come after this actor's: wait for them.
     for (int i = 0; i < 100 && monitor.foreign() == 0; ++i) std::this_thread::sleep_for(20ms);
   }
   EXPECT_GT(monitor.foreign(), 0);
+  // A heartbeat of the previous schema version is foreign too (never a peer).
+  const long foreign_before = monitor.foreign();
+  wire::Heartbeat old_schema = actor;
+  old_schema.schema_version(wire::kSchemaVersion - 1);
+  old_schema.id(6);
+  for (int i = 0; i < 100 && monitor.foreign() == foreign_before; ++i) {
+    writer->write(&old_schema);
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_GT(monitor.foreign(), foreign_before);
+  EXPECT_EQ(monitor.peers().size(), 1u);
   // Silence: after the publishers stop, the actor goes.
   for (int i = 0; i < 100 && monitor.alive(wire::ACTOR, 200ms) > 0; ++i)
     std::this_thread::sleep_for(20ms);

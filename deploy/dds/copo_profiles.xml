@@ -21,6 +21,9 @@
         <!-- static peers (no multicast): participant ids 0..15 of each peer are tried, since a
              process never reuses the ports a killed one left and may take a higher id -->
         <maxInitialPeersRange>16</maxInitialPeersRange>
+        <!-- no interfaceWhiteList here: copo_learner / copo_actor add the one their interface
+             flag names (127.0.0.1 unless peers or a discovery server are given) to a profile
+             without one -->
       </transport_descriptor>
     </transport_descriptors>
 
