@@ -2,7 +2,7 @@
 # deploy/sweep.sh and deploy/report.sh end to end on a tiny grid: runs are trained, a finished
 # run is skipped, an unfinished one resumes from its checkpoint, and the report gathers curves,
 # the evaluation and generalisation tables, trajectory figures and the test success of the runs'
-# snapshots into one README.md.
+# snapshots into one README.md; collected runs give the campaign's tables and figures.
 set -uo pipefail
 ROOT="$1" BUILD="$2"
 source "$ROOT/deploy/csv.sh"
@@ -125,4 +125,16 @@ done
   || fail "collected protocols: $(cat "$TMP/collected/parking_lot_ipo_s0/protocols.csv")"
 [ "$(csv_column "$TMP/collected/parking_lot_ipo_s0/evaluation.csv" idm_fraction | tr '\n' ' ')" = "0 0.25 0.5 0.75 " ] \
   || fail "collected evaluation: $(cat "$TMP/collected/parking_lot_ipo_s0/evaluation.csv")"
+# The campaign's tables and figures from collected runs (deploy/campaign_table.py and
+# deploy/campaign_figures.sh): one row per scene and algorithm, Figure 2 with both algorithms,
+# the LCF figure for CoPO.
+bash "$ROOT/deploy/collect_run.sh" "$TMP/sweep/parking_lot_copo_s0" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 \
+  || fail "collect_run.sh (copo) failed"
+python3 "$ROOT/deploy/campaign_table.py" "$TMP/collected" > "$TMP/tables.md" || fail "campaign_table.py failed"
+for a in copo ipo; do
+  grep -q "^| parking_lot | $a | 1 | " "$TMP/tables.md" || fail "no Table 2 row for $a: $(cat "$TMP/tables.md")"
+done
+bash "$ROOT/deploy/campaign_figures.sh" "$TMP/collected" "$TMP/figs" > "$TMP/log" 2>&1 || fail "campaign_figures.sh failed"
+grep -q "fig2_parking_lot.png (2 curves)" "$TMP/log" || fail "Figure 2 lacks a curve: $(cat "$TMP/log")"
+[ -s "$TMP/figs/lcf_parking_lot.png" ] || fail "no LCF figure"
 echo "sweep and report test passed"
