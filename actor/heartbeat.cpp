@@ -95,12 +95,16 @@ void PeerMonitor::on_data_available(eprosima::fastdds::dds::DataReader* reader) 
 }
 
 int PeerMonitor::alive(wire::Role role, std::chrono::milliseconds timeout) const {
+  return static_cast<int>(alive_ids(role, timeout).size());
+}
+
+std::set<long> PeerMonitor::alive_ids(wire::Role role, std::chrono::milliseconds timeout) const {
   std::lock_guard<std::mutex> lock(mu_);
   const auto now = Clock::now();
-  int n = 0;
+  std::set<long> ids;
   for (const auto& [key, p] : peers_)
-    if (p.role == role && now - p.last_heard <= timeout) ++n;
-  return n;
+    if (p.role == role && now - p.last_heard <= timeout) ids.insert(p.id);
+  return ids;
 }
 
 bool PeerMonitor::learner_finished() const {

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -87,6 +88,8 @@ class PeerMonitor : public eprosima::fastdds::dds::DataReaderListener {
 
   // Number of peers of `role` heard from within `timeout`.
   int alive(wire::Role role, std::chrono::milliseconds timeout) const;
+  // The ids of those peers (the same rule as alive()).
+  std::set<long> alive_ids(wire::Role role, std::chrono::milliseconds timeout) const;
   // True once the learner announced the end of the run.
   bool learner_finished() const;
   // Peers that came up or went silent since the last call, as log lines ("actor 3 up", "actor 1

@@ -97,18 +97,13 @@ void Learner::run() {
   auto report_progress = [&](double idle_now_s, const IterationStats* st) {
     const double wall_s =
         std::max(1e-9, std::chrono::duration<double>(Clock::now() - run_from).count());
-    const int actors_alive = peers.alive(wire::ACTOR, actor_timeout);
-    std::set<long> alive;
-    if (st)
-      for (const PeerStatus& p : peers.peers())
-        if (p.role == wire::ACTOR && Clock::now() - p.last_heard <= actor_timeout)
-          alive.insert(p.id);
+    const std::set<long> alive = peers.alive_ids(wire::ACTOR, actor_timeout);
     ep.heartbeat().update([&](wire::Heartbeat& h) {
       h.env_steps(static_cast<uint64_t>(trainer.env_steps()));
       h.target_env_steps(static_cast<uint64_t>(c.max_env_steps));
       h.env_steps_per_s((trainer.env_steps() - steps_from) / wall_s);
       h.queued_fragments(static_cast<uint32_t>(inbox.size()));
-      h.actors_alive(static_cast<uint32_t>(actors_alive));
+      h.actors_alive(static_cast<uint32_t>(alive.size()));
       h.idle_fraction((total_idle_s + idle_now_s) / wall_s);
       h.busy_fraction(total_busy_s / wall_s);
       if (!st) return;
