@@ -9,6 +9,7 @@
 // Fragments are real: sampled from the Roundabout with `--agents` agents by an untrained policy.
 // Usage: copo_transport_bench [--json] [--senders K] [--fragments N] [--repeats R] [--agents A]
 //        [--fragment-length L] [--domain D] [--transport shm,udp|udp|shm]
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -123,6 +125,9 @@ int run_sender(const Args& a) {
                   copo::dds::TopicKind::kLatest, &updates);
   auto* ack = n.create_writer(n.topic("bench_ack", TypeSupport(new wire::HeartbeatPubSubType())),
                               copo::dds::TopicKind::kStream);
+  // Matching is not symmetric: the learner side may see this writer before this writer sees
+  // its reader, and a volatile writer drops what it writes before that. Wait for it.
+  if (!wait_until([&] { return writer_matches(ack); }, 1)) return 3;
   const auto deadline = Clock::now() + 120s;
   while (Clock::now() < deadline) {
     auto u = updates.pop(100ms);
@@ -193,6 +198,21 @@ bool reap(const std::vector<pid_t>& pids) {
   return ok;
 }
 
+// On an error: the senders must not outlive the receiver (they would hold its output open).
+struct SenderGuard {
+  const std::vector<pid_t>& pids;
+  bool reaped = false;
+  bool reap_all() {
+    reaped = true;
+    return reap(pids);
+  }
+  ~SenderGuard() {
+    if (reaped) return;
+    for (pid_t p : pids) kill(p, SIGKILL);
+    for (pid_t p : pids) waitpid(p, nullptr, 0);
+  }
+};
+
 // Counts samples and bytes on the transport thread, for the bare baseline.
 class DiscardingReader : public eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -226,6 +246,7 @@ Throughput measure_fragments(const Args& a) {
         node.topic("bench_fragments", TypeSupport(new wire::TrajectoryFragmentPubSubType())),
         copo::dds::TopicKind::kStream, &inbox);
     const auto pids = spawn_senders(a, "fragments", a.senders);
+    SenderGuard guard{pids};
     wire::TrajectoryFragmentPubSubType type;
     const long total = static_cast<long>(a.senders) * a.fragments;
     Clock::time_point first{}, last{};
@@ -246,7 +267,7 @@ Throughput measure_fragments(const Args& a) {
     t.sample_mb = bytes / t.received / 1e6;
     t.mb_per_s = (t.received > 1 ? bytes * (t.received - 1) / t.received : 0) / 1e6 / seconds;
     t.fragments_per_s = (t.received - 1) / seconds;
-    if (!reap(pids)) throw std::runtime_error("fragments: a sender process failed");
+    if (!guard.reap_all()) throw std::runtime_error("fragments: a sender process failed");
   }
   return t;
 }
@@ -259,6 +280,7 @@ Throughput measure_bare(const Args& a) {
     node.create_reader(node.topic("bench_raw", TypeSupport(new wire::RawPayloadPubSubType())),
                        copo::dds::TopicKind::kStream, &sink);
     const auto pids = spawn_senders(a, "bare", a.senders);
+    SenderGuard guard{pids};
     const long total = static_cast<long>(a.senders) * a.fragments;
     const auto deadline = Clock::now() + 120s;
     while (sink.count_ < total && Clock::now() < deadline) std::this_thread::sleep_for(1ms);
@@ -268,14 +290,14 @@ Throughput measure_bare(const Args& a) {
     t.sample_mb = bytes / t.received / 1e6;
     t.mb_per_s = bytes * (t.received - 1) / t.received / 1e6 / seconds;
     t.fragments_per_s = (t.received - 1) / seconds;
-    if (!reap(pids)) throw std::runtime_error("bare: a sender process failed");
+    if (!guard.reap_all()) throw std::runtime_error("bare: a sender process failed");
   }
   return t;
 }
 
 struct Latency {
   double p50_ms = 0, p90_ms = 0, max_ms = 0, mb = 0;
-  int rounds = 0;
+  int rounds = 0, resent = 0;
 };
 
 Latency measure_weights(const Args& a) {
@@ -291,6 +313,7 @@ Latency measure_weights(const Args& a) {
                        copo::dds::TopicKind::kStream, &acks);
     const int actors = 2;
     const auto pids = spawn_senders(a, "weights", actors);
+    SenderGuard guard{pids};
     if (!wait_until([&] { return writer_matches(w); }, actors) ||
         !wait_until([&] { return acks.matched(); }, actors))
       throw std::runtime_error("weights: the actor processes did not match");
@@ -307,17 +330,29 @@ Latency measure_weights(const Args& a) {
       out.mb = type.getSerializedSizeProvider(&u)() / 1e6;
       const auto t0 = Clock::now();
       copo::dds::write_blocking(w, &u, [] { return true; });
-      int got = 0;
-      while (got < actors) {
-        auto h = acks.pop(10s);
-        if (!h) throw std::runtime_error("weights: an acknowledgement did not come");
-        if (h->policy_version() == version) ++got;
+      // Who has acknowledged; a missing acknowledgement after 3 s gets the update again (and is
+      // counted: a healthy transport resends nothing).
+      std::set<int32_t> acked;
+      int tries = 1;
+      while (static_cast<int>(acked.size()) < actors) {
+        auto h = acks.pop(3s);
+        if (!h) {
+          if (++tries > 5)
+            throw std::runtime_error("weights: update " + std::to_string(version) +
+                                     " was not acknowledged by " +
+                                     std::to_string(actors - acked.size()) + " of " +
+                                     std::to_string(actors) + " actors, 4 times resent");
+          ++out.resent;
+          copo::dds::write_blocking(w, &u, [] { return true; });
+          continue;
+        }
+        if (h->policy_version() == version) acked.insert(h->id());
       }
       if (version != 0)
         ms.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3);
       std::this_thread::sleep_for(10ms);  // spaced like real updates, not a burst
     }
-    reap(pids);
+    guard.reap_all();
   }
   std::sort(ms.begin(), ms.end());
   out.rounds = static_cast<int>(ms.size());
@@ -377,11 +412,12 @@ int main(int argc, char** argv) {
           " \"ratio_to_bare\": %.3f,\n"
           " \"weights\": {\"actors\": 2, \"mb\": %.3f, \"rounds\": %d, \"round_trip_p50_ms\": "
           "%.3f, "
-          "\"round_trip_p90_ms\": %.3f, \"round_trip_max_ms\": %.3f}}\n",
+          "\"round_trip_p90_ms\": %.3f, \"round_trip_max_ms\": %.3f, \"resent\": %d}}\n",
           a.senders, a.fragments, a.agents, a.fragment_length, a.dds.transport.c_str(),
           a.dds.options.secure_dir.empty() ? "false" : "true", a.repeats, ours.sample_mb,
           ours.received, ours.mb_per_s, ours.fragments_per_s, bare.received, bare.mb_per_s,
-          bare.fragments_per_s, ratio, lat.mb, lat.rounds, lat.p50_ms, lat.p90_ms, lat.max_ms);
+          bare.fragments_per_s, ratio, lat.mb, lat.rounds, lat.p50_ms, lat.p90_ms, lat.max_ms,
+          lat.resent);
     } else {
       std::printf("fragments (%.2f MB, %d senders): %.0f MB/s, %.1f fragments/s\n", ours.sample_mb,
                   a.senders, ours.mb_per_s, ours.fragments_per_s);
