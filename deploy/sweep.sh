@@ -50,6 +50,15 @@ for scene in $SCENES; do
       i=$((i + 1))
       [ $((i % N)) -eq "$K" ] || continue
       dir="$OUT/${scene}_${algo}_s${seed}"
+      # Several sweeps over one grid (lanes of a campaign) share the work: the first to lock a
+      # run trains it, the others pass it by. The lock goes with the process (fd 9, closed by the
+      # next run's lock or at exit), so a killed lane leaves nothing to clear.
+      mkdir -p "$OUT/.locks"
+      exec 9> "$OUT/.locks/$(basename "$dir")"
+      if ! flock -n 9; then
+        echo "sweep: $dir is being trained by another sweep, skipped" >&2
+        continue
+      fi
       # Collected on another machine (its run directory is not here): already done.
       if [ -n "$COLLECT" ] && [ ! -d "$dir" ] && [ -f "$COLLECT/$(basename "$dir")/protocols.csv" ]; then
         echo "sweep: $dir collected in $COLLECT, skipped" >&2
@@ -85,4 +94,5 @@ for scene in $SCENES; do
     done
   done
 done
+exec 9>&-
 echo "sweep: all runs of shard $SHARD finished under $OUT" >&2

@@ -19,6 +19,15 @@ sweep --steps 1600 || fail "second sweep failed"
 [ "$(grep -c "finished, skipped" "$TMP/log")" -eq 2 ] || fail "finished runs were not skipped"
 # A longer budget for one run: it resumes (iterations continue) instead of starting over.
 rm "$TMP/sweep/parking_lot_ipo_s0/done"
+# ... but not while another sweep (a lane of the campaign) holds it: that one is passed by.
+flock -o "$TMP/sweep/.locks/parking_lot_ipo_s0" sleep 60 &
+holder=$!
+sleep 0.5
+bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 3200 --out "$TMP/sweep" > "$TMP/log" 2>&1 \
+  || fail "sweep beside a held run failed"
+pkill -P $holder sleep; kill $holder 2>/dev/null; wait $holder 2>/dev/null
+grep -q "parking_lot_ipo_s0 is being trained by another sweep, skipped" "$TMP/log" || fail "a held run was not passed by"
+[ "$(csv_last "$TMP/sweep/parking_lot_ipo_s0/progress.csv" iteration)" = 1 ] || fail "a held run was trained"
 bash "$ROOT/deploy/sweep.sh" --scenes parking_lot --algos ipo --steps 3200 --out "$TMP/sweep" --snapshot-every 1600 > "$TMP/log" 2>&1 \
   || fail "resumed sweep failed"
 iters=$(csv_column "$TMP/sweep/parking_lot_ipo_s0/progress.csv" iteration | tr '\n' ' ')
@@ -137,4 +146,15 @@ done
 bash "$ROOT/deploy/campaign_figures.sh" "$TMP/collected" "$TMP/figs" > "$TMP/log" 2>&1 || fail "campaign_figures.sh failed"
 grep -q "fig2_parking_lot.png (2 curves)" "$TMP/log" || fail "Figure 2 lacks a curve: $(cat "$TMP/log")"
 [ -s "$TMP/figs/lcf_parking_lot.png" ] || fail "no LCF figure"
+# The campaign's plan: every run listed with its state, read from the run and collected dirs.
+mkdir -p "$TMP/camp/parking_lot_copo_s1" && cp "$TMP/sweep/parking_lot_ipo_s0/progress.csv" "$TMP/camp/parking_lot_copo_s1/"
+cp -r "$TMP/collected/parking_lot_ipo_s0" "$TMP/collected/parking_lot_ipo_s1"
+bash "$ROOT/deploy/campaign.sh" --out "$TMP/camp" --collect "$TMP/collected" --status > "$TMP/log" 2>&1 \
+  || fail "campaign.sh --status failed"
+grep -q "^parking_lot_ipo_s1 .* collected$" "$TMP/log" || fail "campaign: collected run not seen"
+grep -q "^parking_lot_copo_s1 .* stopped at 3200 env steps$" "$TMP/log" || fail "campaign: stopped run not seen"
+grep -q "^parking_lot_copo_s2 .* not started$" "$TMP/log" || fail "campaign: unstarted run not seen"
+grep -q "^3 of [0-9]* runs collected" "$TMP/log" || fail "campaign: count wrong"
+bash "$ROOT/deploy/campaign.sh" --lanes 2 > "$TMP/log" 2>&1 && fail "campaign.sh accepted --lanes"
+grep -q "unknown argument '--lanes'" "$TMP/log" || fail "campaign.sh: bad message for a bad argument"
 echo "sweep and report test passed"

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The campaign of issue 17 as one ordered list of 1 M-step runs, most needed first. Start one
+# lane per free core, on one machine or several sharing the run directory: the lanes walk the
+# same list, and deploy/sweep.sh locks each run, so each is trained once. Resumable: a stopped
+# lane continues its run from the last checkpoint, and a run collected into the campaign
+# directory (on any machine) is never trained again.
+# Usage: deploy/campaign.sh [--out runs/campaign] [--collect docs/results/campaign] [--status]
+#   --status   list every run of the plan and its state (collected, finished, being trained,
+#              env steps so far, not started); trains nothing
+# Set COPO_BUILD_DIR to train with a frozen build while the tree is being rebuilt, and run the
+# lane at a low priority beside other work: nice -n 19 deploy/campaign.sh
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$ROOT/deploy/csv.sh"
+OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" STATUS=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
+    --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
+    --status) STATUS=1; shift ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    *) echo "campaign.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"  # one core per lane
+STEPS=1000000 SNAPSHOT=16000  # the authors' checkpoint interval: 10 iterations of 1600 env steps
+
+# scene, algorithms (deploy/configs/SCENE_ALGO.pbtxt), seeds; in the order of the issue's
+# targets. Seed by seed, the algorithms of a line side by side, so that a campaign stopped early
+# still has pairs to compare.
+PLAN="
+intersection copo,ipo 5 6 7
+roundabout copo,ipo 7 6 5 4 0 1 2 3
+tollgate copo,ipo 0 1 2 3
+bottleneck copo,ipo 0 1 2 3
+parking_lot copo,ipo 0 1 2 3
+intersection copo_authors_code 0 1 2 3
+roundabout copo_authors_code 0 1 2 3
+intersection cl,mfpo 0 1 2 3
+roundabout cl,mfpo 0 1 2 3
+intersection ccppo 0 1
+tollgate copo_metadrive_rules,ipo_metadrive_rules 0 1
+intersection copo,ipo 0 1 2 3 4
+"
+
+# The runs in plan order, one "scene algo seed" per line.
+runs() {
+  echo "$PLAN" | while read -r scene algos seeds; do
+    [ -n "$scene" ] || continue
+    for seed in $seeds; do
+      for algo in ${algos//,/ }; do echo "$scene $algo $seed"; done
+    done
+  done
+}
+for cfg in $(runs | awk '{ print $1 "_" $2 }' | sort -u); do
+  [ -f "$ROOT/deploy/configs/$cfg.pbtxt" ] || { echo "campaign.sh: no config deploy/configs/$cfg.pbtxt" >&2; exit 2; }
+done
+
+if [ "$STATUS" -eq 1 ]; then
+  total=0 collected=0
+  while read -r scene algo seed; do
+    name="${scene}_${algo}_s${seed}" dir="$OUT/${scene}_${algo}_s${seed}" total=$((total + 1))
+    if [ -f "$COLLECT/$name/protocols.csv" ]; then
+      state="collected" collected=$((collected + 1))
+    elif [ -f "$dir/done" ]; then
+      state="finished, not collected"
+    elif [ -f "$OUT/.locks/$name" ] && ! flock -n "$OUT/.locks/$name" true; then
+      state="being trained: $(csv_last "$dir/progress.csv" env_steps 2>/dev/null || echo 0) env steps"
+    elif [ -f "$dir/progress.csv" ]; then
+      state="stopped at $(csv_last "$dir/progress.csv" env_steps) env steps"
+    else
+      state="not started"
+    fi
+    printf '%-40s %s\n' "$name" "$state"
+  done < <(runs)
+  echo "$collected of $total runs collected in $COLLECT"
+  exit 0
+fi
+
+while read -r scene algo seed; do
+  # A run that another lane holds is passed by (sweep.sh); this lane takes the next.
+  bash "$ROOT/deploy/sweep.sh" --scenes "$scene" --algos "$algo" --seeds "$seed" --steps "$STEPS" \
+    --snapshot-every "$SNAPSHOT" --out "$OUT" --collect "$COLLECT" < /dev/null || exit $?
+done < <(runs)
+echo "campaign: every run of the plan is finished or held by another lane" >&2
