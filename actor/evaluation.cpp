@@ -38,6 +38,10 @@ EvaluationSummary summarise(std::vector<EpisodeOutcome> episodes) {
   s.efficiency = over([](const EpisodeOutcome& e) { return e.efficiency(); });
   s.safety = over([](const EpisodeOutcome& e) { return e.safety(); });
   s.failures = over([](const EpisodeOutcome& e) { return double(e.ended.failures()); });
+  s.speed_kmh = over([](const EpisodeOutcome& e) { return e.speed_kmh_mean(); });
+  s.life = over([](const EpisodeOutcome& e) { return e.life_mean(); });
+  s.success_life = over([](const EpisodeOutcome& e) { return e.success_life_mean(); });
+  s.agents = over([](const EpisodeOutcome& e) { return double(e.agents_appeared); });
   return s;
 }
 
@@ -61,9 +65,13 @@ EpisodeOutcome run_episode(sim::Scene& scene, const TrainConfig& config,
     for (const auto& a : r.agents) {
       if (a.spawned) continue;
       reward[a.id] += a.reward;
+      out.speed_kmh_sum += a.info.speed_kmh;
+      ++out.agent_steps;
       if (!a.done) continue;
       out.ended.add(a.info.termination);
       out.reward_sum += reward[a.id];
+      out.life_steps += a.info.age;
+      if (a.info.termination == sim::Termination::kSuccess) out.success_life_steps += a.info.age;
     }
     adopt(r);
     if (observer) observer(scene, r);

@@ -20,6 +20,17 @@ struct EpisodeOutcome {
   long agents_appeared = 0;
   double reward_sum = 0;  // summed over the ended agents' lives
   int steps = 0;
+  // Driving style, for comparison with the authors' evaluations: speed over every step of a
+  // learning agent, and the lives (steps from spawn to end) of the ended ones.
+  double speed_kmh_sum = 0;
+  long agent_steps = 0;
+  long life_steps = 0, success_life_steps = 0;
+  double speed_kmh_mean() const { return agent_steps ? speed_kmh_sum / agent_steps : 0.0; }
+  double life_mean() const { return ended.total() ? double(life_steps) / ended.total() : 0.0; }
+  double success_life_mean() const {
+    const long n = ended.count(sim::Termination::kSuccess);
+    return n ? double(success_life_steps) / n : 0.0;
+  }
   double reward_mean() const { return ended.total() ? reward_sum / ended.total() : 0.0; }
   // The spec's definitions: (successes - crashes - out of road) / 1000, and -(failures).
   double efficiency() const {
@@ -35,6 +46,7 @@ struct MeanStd {
 struct EvaluationSummary {
   std::vector<EpisodeOutcome> episodes;
   MeanStd success, crash, out_of_road, max_step, reward, efficiency, safety, failures;
+  MeanStd speed_kmh, life, success_life, agents;  // per-episode means; agents: that appeared
 };
 
 MeanStd mean_std(const std::vector<double>& x);

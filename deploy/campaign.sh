@@ -27,15 +27,16 @@ STEPS=1000000 SNAPSHOT=16000  # the authors' checkpoint interval: 10 iterations 
 
 # scene, algorithms (deploy/configs/SCENE_ALGO.pbtxt), seeds; in the order of the issue's
 # targets. Seed by seed, the algorithms of a line side by side, so that a campaign stopped early
-# still has pairs to compare.
+# still has pairs to compare. The authors-code preset (their code's 40 m neighbourhood, KL 0.2,
+# delay_done 25) comes early: the published CoPO figures were trained with it.
 PLAN="
 intersection copo,ipo 5 6 7
+intersection copo_authors_code 0 1 2 3
 roundabout copo,ipo 7 6 5 4 0 1 2 3
+roundabout copo_authors_code 0 1 2 3
 tollgate copo,ipo 0 1 2 3
 bottleneck copo,ipo 0 1 2 3
 parking_lot copo,ipo 0 1 2 3
-intersection copo_authors_code 0 1 2 3
-roundabout copo_authors_code 0 1 2 3
 intersection cl,mfpo 0 1 2 3
 roundabout cl,mfpo 0 1 2 3
 intersection ccppo 0 1

@@ -49,10 +49,33 @@ def run_summary(d):
     out["env_steps"] = last
     out["lcf_deg"] = float(prog[-1]["lcf_mean_deg"]) if prog[-1].get("lcf_mean_deg") else float("nan")
     out["compute_s"] = sum(float(r["sample_s"]) + float(r["update_s"]) for r in prog)
-    ev = {float(r["idm_fraction"]): float(r["success_mean"]) for r in read_csv(d / "evaluation.csv")}
-    out["idm"] = ev
+    evaluation = read_csv(d / "evaluation.csv")
+    out["idm"] = {float(r["idm_fraction"]): float(r["success_mean"]) for r in evaluation}
+    # Driving style at 0 % rule-based vehicles, where the evaluation has it (newer copo_eval).
+    plain = next((r for r in evaluation if float(r["idm_fraction"]) == 0), {})
+    out["style"] = {k: float(plain[k]) for k in STYLE if plain.get(k)}
+    out["style"].update({k: float(plain[k]) for k in ("success_mean", "crash_mean", "failures_mean")
+                         if plain.get(k) and "speed_kmh_mean" in plain})
     hw = (d / "hardware.txt").read_text() if (d / "hardware.txt").exists() else ""
     out["cpu"] = next((l.split(":", 1)[1].strip() for l in hw.splitlines() if l.startswith("cpu:")), "?")
+    return out
+
+
+STYLE = ("speed_kmh_mean", "life_steps_mean", "success_life_steps_mean", "agents_mean")
+
+
+def authors_style(root):
+    """The authors' released evaluations (authors_intersection_evaluations.csv), per algorithm."""
+    path = root / "authors_intersection_evaluations.csv"
+    if not path.exists():
+        return {}
+    out = {}
+    for r in read_csv(path):
+        out.setdefault(r["algorithm"], []).append({
+            "success_mean": float(r["success"]), "crash_mean": float(r["crash"]),
+            "failures_mean": float(r["failures_per_episode"]), "speed_kmh_mean": float(r["speed_kmh"]),
+            "life_steps_mean": float(r["life_steps"]),
+            "success_life_steps_mean": float(r["success_life_steps"]), "agents_mean": float(r["agents"])})
     return out
 
 
@@ -117,6 +140,23 @@ def main():
         cols = [statistics.fmean([r["idm"][f] for r in g if f in r["idm"]]) if any(f in r["idm"] for r in g)
                 else float("nan") for f in (0.0, 0.25, 0.5, 0.75)]
         print(f"| {scene} | {algo} | {len(g)} | " + " | ".join("-" if math.isnan(x) else f"{x:.3f}" for x in cols) + " |")
+    print("\n## Driving style (final policy, 0 % rule-based vehicles; mean ± std over seeds)\n")
+    print("Speed over every step of a learning agent; a life is the steps from spawn to end; agents: "
+          "learning agents that appeared in an episode. The authors' rows are their released "
+          "evaluations of their Intersection runs (one file per run, 20 episodes each).\n")
+    print("| scene | algorithm | runs | success | crash | failures / episode | speed (km/h) | life (steps) "
+          "| life of a success (steps) | agents / episode |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    cols = ("success_mean", "crash_mean", "failures_mean") + STYLE
+    rows = [((scene, algo), [r["style"] for r in g if "speed_kmh_mean" in r["style"]])
+            for (scene, algo), g in sorted(groups.items(), key=lambda kv: (SCENES.index(kv[0][0]), kv[0][1]))]
+    rows += [(("intersection", f"{algo} (authors' runs)"), v) for algo, v in sorted(authors_style(root).items())]
+    for (scene, algo), v in rows:
+        if not v:
+            continue
+        cells = [mean_std([x[c] for x in v]) for c in cols]
+        print(f"| {scene} | {algo} | {len(v)} | " + " | ".join(
+            f"{m:.3f} ± {sd:.3f}" if c in cols[:2] else f"{m:.1f} ± {sd:.1f}" for c, (m, sd) in zip(cols, cells)) + " |")
     total = sum(r["compute_s"] for r in runs)
     print("\n## Compute\n")
     print("| run | CPU | env steps | compute (h) | env steps/s |")

@@ -50,12 +50,15 @@ label() {
   echo "$base$variant"
 }
 EVAL="$OUT/evaluation.csv"
+# An evaluation kept from a copo_eval of other columns is made again (one header per table).
+EVAL_HEADER="$("$BUILD/learner/copo_eval" --csv-header)"
 rm -f "$EVAL"
 # Evaluations are kept from an earlier report: NAME.csv is reused when NAME.key holds the same
 # key (what was evaluated, with the checkpoints' cksums; copo_eval is seeded, so a rerun would
 # give the same rows). Re-evaluating every run and snapshot each time took most of the report.
 kept() {  # kept NAME KEY
-  [ -f "$1.csv" ] && [ -f "$1.key" ] && [ "$(cat "$1.key")" = "$2" ]
+  [ -f "$1.csv" ] && [ -f "$1.key" ] && [ "$(cat "$1.key")" = "$2" ] \
+    && { [ "$(basename "$(dirname "$1")")" != evaluations ] || [ "$(head -n 1 "$1.csv")" = "$EVAL_HEADER" ]; }
 }
 # A run's final file: its checkpoint, or else its policy export (what results in git keep).
 final_file() {

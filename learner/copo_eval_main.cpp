@@ -45,7 +45,14 @@ int main(int argc, char** argv) {
   app.add_option("--window", fig.window, "steps before and after")->check(CLI::Range(1, 500));
   app.add_option("--width", fig.width, "figure width in pixels")->check(CLI::Range(200, 8000));
   app.add_option("--log-level", log_level, "log level");
+  bool csv_header = false;
+  app.add_flag("--csv-header", csv_header,
+               "print the columns of --csv and exit (scripts keeping older files check them)");
   CLI11_PARSE(app, argc, argv);
+  if (csv_header) {
+    std::fputs(L::kEvaluationCsvHeader, stdout);
+    return 0;
+  }
   try {
     copo::init_logging(log_level);
     if (path.empty() && run_dir.empty()) throw std::runtime_error("give --checkpoint or --run-dir");

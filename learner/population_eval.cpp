@@ -29,7 +29,16 @@ std::string ms_json(const MeanStd& m) {
 
 // Opens `path` for appending rows, writing `header` first when the file is new.
 std::ofstream open_csv(const std::string& path, const char* header) {
-  const bool fresh = !std::filesystem::exists(path);
+  const bool fresh = !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0;
+  if (!fresh) {
+    // Appending rows of other columns would misalign every reader of the file.
+    std::ifstream in(path);
+    std::string first;
+    std::getline(in, first);
+    if (first + "\n" != header)
+      throw std::runtime_error(path + " has other columns than this copo_eval writes (header '" +
+                               first + "'): write to a new file");
+  }
   std::ofstream out(path, std::ios::app);
   if (!out) throw std::runtime_error("cannot write " + path);
   if (fresh) out << header;
@@ -166,11 +175,11 @@ std::string print_result_line(const std::string& label, const std::string& scene
   std::snprintf(buf, sizeof buf,
                 "%s %s idm %.2f | %d episodes | success %.3f±%.3f crash %.3f±%.3f out %.3f±%.3f "
                 "max-step %.3f | reward %.1f±%.1f | failures/episode %.1f±%.1f | efficiency %.4f "
-                "| safety %.1f",
+                "| safety %.1f | speed %.1f km/h, life %.0f steps, %.0f agents",
                 label.c_str(), scene.c_str(), f.idm_fraction, episodes, r.success.mean,
                 r.success.std, r.crash.mean, r.crash.std, r.out_of_road.mean, r.out_of_road.std,
                 r.max_step.mean, r.reward.mean, r.reward.std, r.failures.mean, r.failures.std,
-                r.efficiency.mean, r.safety.mean);
+                r.efficiency.mean, r.safety.mean, r.speed_kmh.mean, r.life.mean, r.agents.mean);
   std::printf("%s\n", buf);
   std::fflush(stdout);
   return buf;
@@ -190,7 +199,10 @@ void write_results_json(const std::string& path, const std::string& source, cons
       << ", \"out_of_road\": " << ms_json(r.out_of_road)
       << ", \"max_step\": " << ms_json(r.max_step) << ", \"reward\": " << ms_json(r.reward)
       << ", \"efficiency\": " << ms_json(r.efficiency) << ", \"safety\": " << ms_json(r.safety)
-      << ", \"failures\": " << ms_json(r.failures) << "}";
+      << ", \"failures\": " << ms_json(r.failures) << ", \"speed_kmh\": " << ms_json(r.speed_kmh)
+      << ", \"life_steps\": " << ms_json(r.life)
+      << ", \"success_life_steps\": " << ms_json(r.success_life)
+      << ", \"agents\": " << ms_json(r.agents) << "}";
   }
   j << "]}\n";
   std::ofstream out(path);
@@ -200,17 +212,14 @@ void write_results_json(const std::string& path, const std::string& source, cons
 void append_results_csv(const std::string& path, const std::string& source, const TrainedPolicy& p,
                         const std::string& label, int episodes,
                         const std::vector<FractionResult>& results) {
-  std::ofstream out = open_csv(
-      path,
-      "algorithm,scene,idm_fraction,env_steps,episodes,success_mean,success_std,crash_mean,"
-      "out_of_road_mean,max_step_mean,reward_mean,failures_mean,failures_std,efficiency_mean,"
-      "safety_mean,checkpoint\n");
+  std::ofstream out = open_csv(path, kEvaluationCsvHeader);
   for (const auto& [f, r] : results)
     out << label << ',' << p.config.scene.scene << ',' << f << ',' << p.env_steps << ',' << episodes
         << ',' << r.success.mean << ',' << r.success.std << ',' << r.crash.mean << ','
         << r.out_of_road.mean << ',' << r.max_step.mean << ',' << r.reward.mean << ','
         << r.failures.mean << ',' << r.failures.std << ',' << r.efficiency.mean << ','
-        << r.safety.mean << ',' << source << '\n';
+        << r.safety.mean << ',' << r.speed_kmh.mean << ',' << r.life.mean << ','
+        << r.success_life.mean << ',' << r.agents.mean << ',' << source << '\n';
 }
 
 void write_trajectory_figure(const TrainedPolicy& p, const EvalSettings& settings,

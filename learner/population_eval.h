@@ -56,6 +56,11 @@ std::string print_result_line(const std::string& label, const std::string& scene
 void write_results_json(const std::string& path, const std::string& source, const TrainedPolicy& p,
                         const std::string& label, int episodes,
                         const std::vector<FractionResult>& results);
+// The columns of append_results_csv; the file's source stays the last column.
+inline constexpr const char* kEvaluationCsvHeader =
+    "algorithm,scene,idm_fraction,env_steps,episodes,success_mean,success_std,crash_mean,"
+    "out_of_road_mean,max_step_mean,reward_mean,failures_mean,failures_std,efficiency_mean,"
+    "safety_mean,speed_kmh_mean,life_steps_mean,success_life_steps_mean,agents_mean,checkpoint\n";
 void append_results_csv(const std::string& path, const std::string& source, const TrainedPolicy& p,
                         const std::string& label, int episodes,
                         const std::vector<FractionResult>& results);

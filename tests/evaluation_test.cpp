@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 
 #include "learner/local_trainer.h"
 #include "learner/progress_curves.h"
@@ -70,6 +71,50 @@ TEST(Evaluation, EpisodesAccountForEveryEndedAgentAndAreReproducible) {
     EXPECT_EQ(again.ended, e.ended);
     EXPECT_EQ(again.reward_sum, e.reward_sum);
   }
+}
+
+// Speed and lives, for comparison with the authors' evaluations: the lives against the steps
+// between each agent's spawn and its end, counted here from the step results alone.
+TEST(Evaluation, DrivingStyleMatchesTheStepRecord) {
+  const TrainConfig c = small("roundabout", Algorithm::kIpo);
+  LocalTrainer t(c);
+  sim::Scene scene(c.scene);
+  Rng rng(4);
+  std::map<sim::AgentId, int> born;
+  long lives = 0, success_lives = 0, successes = 0, ended = 0, steps = 0;
+  double speed = 0, top = 0;
+  const EpisodeOutcome e = run_episode(
+      scene, c, t.policy(), t.lcf(), 91, rng, [&](const sim::Scene&, const sim::StepResult& r) {
+        for (const auto& a : r.agents) {
+          if (a.spawned) {
+            born[a.id] = r.episode_step;
+            continue;
+          }
+          speed += a.info.speed_kmh;
+          top = std::max(top, a.info.speed_kmh);
+          ++steps;
+          if (!a.done) continue;
+          // Not seen spawning: spawned by the reset, at step 0.
+          const int life = r.episode_step - (born.count(a.id) ? born[a.id] : 0);
+          lives += life;
+          ++ended;
+          if (a.info.termination == sim::Termination::kSuccess) {
+            success_lives += life;
+            ++successes;
+          }
+        }
+      });
+  ASSERT_GT(ended, 0);
+  EXPECT_EQ(e.agent_steps, steps);
+  EXPECT_NEAR(e.speed_kmh_mean(), speed / steps, 1e-9);
+  EXPECT_GT(e.speed_kmh_mean(), 0.0);
+  EXPECT_LE(e.speed_kmh_mean(), top);
+  EXPECT_DOUBLE_EQ(e.life_mean(), double(lives) / ended);
+  EXPECT_DOUBLE_EQ(e.success_life_mean(), successes ? double(success_lives) / successes : 0.0);
+  const EvaluationSummary s = summarise({e, e});
+  EXPECT_DOUBLE_EQ(s.life.mean, e.life_mean());
+  EXPECT_DOUBLE_EQ(s.speed_kmh.std, 0.0);
+  EXPECT_DOUBLE_EQ(s.agents.mean, double(e.agents_appeared));
 }
 
 TEST(Evaluation, RuleBasedVehiclesAreNotCounted) {

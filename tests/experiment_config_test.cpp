@@ -89,7 +89,19 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
     EXPECT_NO_THROW(load_experiment_file(entry.path().string())) << entry.path();
     ++loaded;
   }
-  EXPECT_EQ(loaded, 36);  // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2 + IPO
+  // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2 + IPO, the Tollgate's
+  // MetaDrive rules for CoPO and IPO.
+  EXPECT_EQ(loaded, 38);
+}
+
+// The Tollgate variant configs select MetaDrive's rules; the plain ones do not.
+TEST(ExperimentConfig, TollgateMetadriveRulesConfigsSelectTheVariant) {
+  for (const char* algo : {"copo", "ipo"}) {
+    const std::string dir = COPO_SOURCE_DIR "/deploy/configs/tollgate_";
+    EXPECT_TRUE(
+        load_experiment_file(dir + algo + "_metadrive_rules.pbtxt").scene.tollgate_metadrive_rules);
+    EXPECT_FALSE(load_experiment_file(dir + algo + ".pbtxt").scene.tollgate_metadrive_rules);
+  }
 }
 
 }  // namespace

@@ -73,6 +73,13 @@ cmp -s "$TMP/curve_before" "$TMP/report/test_curves/parking_lot_ipo_s0.csv" || f
 [ "$(grep -c "evaluation of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "evaluations not kept"
 [ "$(grep -c "test protocols of an earlier report kept" "$TMP/log")" -eq 2 ] || fail "protocols not kept: $(grep protocols "$TMP/log")"
 cmp -s "$TMP/evaluation_before" "$TMP/report/evaluation.csv" || fail "kept evaluations changed"
+# An evaluation kept from an older copo_eval (fewer columns) is made again: one header per table.
+f="$TMP/report/evaluations/parking_lot_ipo_s0.csv"
+cut -d, -f1-15,20 "$f" > "$f.old" && mv "$f.old" "$f"
+bash "$ROOT/deploy/report.sh" --runs "$TMP/sweep" --out "$TMP/report" --episodes 1 --fractions 0,0.5 \
+  > "$TMP/log" 2>&1 || fail "report beside an old evaluation failed"
+[ "$(grep -c "evaluation of an earlier report kept" "$TMP/log")" -eq 1 ] || fail "an old-format evaluation was kept"
+cmp -s "$TMP/evaluation_before" "$TMP/report/evaluation.csv" || fail "re-made evaluation differs"
 # Kept rows name the checkpoint where it is now.
 mv "$TMP/sweep" "$TMP/moved"
 bash "$ROOT/deploy/report.sh" --runs "$TMP/moved" --out "$TMP/report" --episodes 1 --fractions 0,0.5 \
@@ -119,7 +126,7 @@ for what in "evaluation" "test curve" "test protocols"; do
 done
 bash "$ROOT/deploy/report.sh" --runs "$TMP/light" --out "$TMP/fresh" --episodes 2 --fractions 0 \
   > "$TMP/log" 2>&1 || fail "fresh report of exports failed"
-cmp -s <(cut -d, -f1-15 "$TMP/evaluation_ckpt") <(cut -d, -f1-15 "$TMP/fresh/evaluation.csv") \
+cmp -s <(sed "s/,[^,]*$//" "$TMP/evaluation_ckpt") <(sed "s/,[^,]*$//" "$TMP/fresh/evaluation.csv") \
   || fail "exports evaluate differently from their checkpoints: $(diff "$TMP/evaluation_ckpt" "$TMP/fresh/evaluation.csv")"
 cmp -s "$TMP/report/protocols.csv" "$TMP/fresh/protocols.csv" \
   || fail "protocols differ for exports: $(diff "$TMP/report/protocols.csv" "$TMP/fresh/protocols.csv")"
@@ -143,6 +150,20 @@ python3 "$ROOT/deploy/campaign_table.py" "$TMP/collected" > "$TMP/tables.md" || 
 for a in copo ipo; do
   grep -q "^| parking_lot | $a | 1 | " "$TMP/tables.md" || fail "no Table 2 row for $a: $(cat "$TMP/tables.md")"
 done
+sed -n '/^## Driving style/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot | ipo | 1 | [0-9.]* ± 0.000 | " \
+  || fail "no driving-style row: $(cat "$TMP/tables.md")"
+# Re-evaluating the collected runs changes nothing (the evaluation is deterministic); a changed
+# figure in a committed evaluation is caught and left alone.
+bash "$ROOT/deploy/campaign_reevaluate.sh" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 || fail "re-evaluation failed: $(cat "$TMP/log")"
+grep -q "0 updated, 2 already current, 0 differ" "$TMP/log" || fail "re-evaluation: $(cat "$TMP/log")"
+cut -d, -f1-16 "$TMP/collected/parking_lot_ipo_s0/evaluation.csv" > "$TMP/old.csv"
+cp "$TMP/old.csv" "$TMP/collected/parking_lot_ipo_s0/evaluation.csv"
+bash "$ROOT/deploy/campaign_reevaluate.sh" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 || fail "re-evaluation of old columns failed: $(cat "$TMP/log")"
+grep -q "1 updated, 1 already current, 0 differ" "$TMP/log" || fail "re-evaluation of old columns: $(cat "$TMP/log")"
+grep -q "speed_kmh_mean" "$TMP/collected/parking_lot_ipo_s0/evaluation.csv" || fail "re-evaluation did not add the columns"
+sed 's/^\([^,]*,[^,]*,0,[^,]*,[^,]*,\)[^,]*/\10.123/' "$TMP/old.csv" > "$TMP/collected/parking_lot_ipo_s0/evaluation.csv"
+bash "$ROOT/deploy/campaign_reevaluate.sh" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 && fail "a changed evaluation was accepted"
+grep -q "success_mean was 0.123" "$TMP/log" || fail "re-evaluation: no reason given: $(cat "$TMP/log")"
 bash "$ROOT/deploy/campaign_figures.sh" "$TMP/collected" "$TMP/figs" > "$TMP/log" 2>&1 || fail "campaign_figures.sh failed"
 grep -q "fig2_parking_lot.png (2 curves)" "$TMP/log" || fail "Figure 2 lacks a curve: $(cat "$TMP/log")"
 [ -s "$TMP/figs/lcf_parking_lot.png" ] || fail "no LCF figure"
