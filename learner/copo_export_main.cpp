@@ -1,7 +1,8 @@
 // copo_export: a policy export (the policy, the LCF distribution and the config, checksummed and
 // versioned; learner/policy_export.h) from a full checkpoint, for evaluation, pictures and
 // results in git. --run-dir exports a run's checkpoint.bin to policy.bin and every
-// snapshots/checkpoint_N.bin to snapshots/policy_N.bin.
+// snapshots/checkpoint_N.bin to snapshots/policy_N.bin. --import-weights makes an export of a
+// policy trained elsewhere (learner/weights_import.h) under a config of ours.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include "common/framed_file.h"
 #include "learner/checkpoint.h"
 #include "learner/policy_export.h"
+#include "learner/weights_import.h"
+#include "sim/scene.h"
 #include "sim/scene_catalog.h"
 
 namespace {
@@ -39,6 +42,17 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "the export to write (with --checkpoint)");
   app.add_option("--run-dir", run_dir, "export a run directory's checkpoint and snapshots")
       ->excludes(c);
+  std::string weights, config;
+  double lcf_mean = 0.0, lcf_std = 0.1;
+  auto* w = app.add_option("--import-weights", weights,
+                           "a weights file (deploy/import_authors_policy.py) to export with "
+                           "--config, --out and the LCF")
+                ->excludes(c);
+  app.add_option("--config", config, "with --import-weights: the experiment config it runs under")
+      ->needs(w);
+  app.add_option("--lcf-mean", lcf_mean, "with --import-weights: the LCF mean (u, degrees / 90)")
+      ->needs(w);
+  app.add_option("--lcf-std", lcf_std, "with --import-weights: the LCF stddev (u)")->needs(w);
   bool list_scenes = false;
   app.add_flag("--list-scenes", list_scenes, "print the registered scenes' names, and exit");
   CLI11_PARSE(app, argc, argv);
@@ -50,6 +64,26 @@ int main(int argc, char** argv) {
     if (!show.empty()) {
       const L::TrainedPolicy p = L::load_trained_policy(show);
       std::printf("%s", L::experiment_text(L::to_proto(p.config)).c_str());
+      return 0;
+    }
+    if (!weights.empty()) {
+      if (out.empty() || config.empty())
+        throw std::runtime_error("--import-weights needs --config and --out");
+      const L::TrainConfig tc = L::load_experiment_file(config);
+      L::write_policy_export(out, L::import_policy(L::to_proto(tc), L::read_weights_text(weights),
+                                                   lcf_mean, lcf_std, weights));
+      // It reads back, fits its config and the scene's observations.
+      const L::TrainedPolicy p = L::load_trained_policy(out);
+      const int obs = copo::sim::Scene(p.config.scene).obs_dim() + (p.config.uses_lcf() ? 1 : 0);
+      if (p.policy.input_size() != obs) {
+        fs::remove(out);
+        throw std::runtime_error(
+            weights + ": the policy takes " + std::to_string(p.policy.input_size()) + " inputs, " +
+            p.config.scene.scene + " under " + config + " gives " + std::to_string(obs));
+      }
+      std::printf("%s -> %s (%s on %s, LCF %.1f ± %.1f deg)\n", weights.c_str(), out.c_str(),
+                  L::algorithm_name(p.config.algorithm), p.config.scene.scene.c_str(),
+                  p.lcf.mean_degrees(), p.lcf.stddev_degrees());
       return 0;
     }
     if (!checkpoint.empty()) {

@@ -34,6 +34,10 @@ struct SceneConfig {
   // the booth block and reset at every respawn, and set only inside the block; leaving the block
   // early and hitting a booth end the agent without the -10 (its step reward instead).
   bool tollgate_metadrive_rules = false;
+  // The ego state's steering value as MetaDrive 0.2.5 computes it: the steering in [-1, 1]
+  // divided by 60, so nearly 0.5 always (sim.md's quirk). For policies trained there (the
+  // authors' released checkpoints); ours learn with the real angle.
+  bool metadrive_steering_obs = false;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

@@ -62,8 +62,10 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
   const double lane_heading = ref.heading_at(std::clamp(lc.s, 0.0, ref.length()));
   *o++ = unit(std::cos(a.heading - (lane_heading - 0.5 * kPi)) * 0.5 + 0.5);
   *o++ = unit((a.speed_kmh + 1.0) / (vp.max_speed_kmh + 1.0));
-  // The original divides a value in [-1, 1] by 60 (a quirk); we normalise the real angle.
-  *o++ = unit((a.steering / (vp.max_steer_deg * kDegToRad) + 1.0) * 0.5);
+  // The original divides a value in [-1, 1] by 60 (a quirk); we normalise the real angle, unless
+  // asked for the original (policies trained in MetaDrive).
+  const double steer = a.steering / (vp.max_steer_deg * kDegToRad);
+  *o++ = unit(((config_.metadrive_steering_obs ? steer / 60.0 : steer) + 1.0) * 0.5);
   *o++ = unit((a.last_action[0] + 1.0) * 0.5);
   *o++ = unit((a.last_action[1] + 1.0) * 0.5);
   *o++ = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);

@@ -12,6 +12,7 @@
 #include "common/config/config_error.h"
 #include "learner/checkpoint.h"
 #include "learner/local_trainer.h"
+#include "learner/weights_import.h"
 #include "train_test_config.h"
 
 namespace copo::learner {
@@ -113,6 +114,70 @@ TEST(PolicyExport, CorruptOrMismatchedFilesAreRefusedWithAReason) {
   write_policy_export(path, e);
   expect_refused(bytes_of(path), "hidden layers");
   EXPECT_THROW(load_trained_policy(temp_path("missing.bin")), CheckpointError);
+}
+
+}  // namespace
+}  // namespace copo::learner
+
+namespace copo::learner {
+namespace {
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// A policy trained elsewhere, as a weights file: its export evaluates exactly as the same
+// network built here (the layout is ours), and carries the LCF it was given.
+TEST(WeightsImport, ExportOfAWeightsFileIsThatNetwork) {
+  const TrainConfig c = tiny();
+  LocalTrainer t(c);  // a network of the right shape with non-trivial weights
+  const nn::Mlp<float>& net = t.policy();
+  std::string text = "copo-weights 1\n";
+  for (int s : net.sizes()) text += std::to_string(s) + " ";
+  text += "\n";
+  char buf[32];
+  for (float p : net.params()) {
+    std::snprintf(buf, sizeof buf, "%.9g\n", p);
+    text += buf;
+  }
+  const std::string w = temp_path("weights.txt"), out = temp_path("imported.bin");
+  write_text(w, text);
+  write_policy_export(out, import_policy(to_proto(c), read_weights_text(w), 0.4, 0.05, w));
+  const TrainedPolicy p = load_trained_policy(out);
+  ASSERT_EQ(p.policy.sizes(), net.sizes());
+  for (size_t k = 0; k < net.num_params(); ++k) ASSERT_EQ(p.policy.params()[k], net.params()[k]);
+  EXPECT_NEAR(p.lcf.mean(), 0.4, 1e-12);
+  EXPECT_NEAR(p.lcf.stddev(), 0.05, 1e-12);
+  TrainedPolicy same = p;
+  same.policy = net;
+  const EpisodeOutcome a = one_episode(p), b = one_episode(same);
+  EXPECT_EQ(a.ended, b.ended);
+  EXPECT_EQ(a.reward_sum, b.reward_sum);
+  EXPECT_THROW(import_policy(to_proto(c), read_weights_text(w), 1.0, 0.05, w), std::runtime_error);
+  EXPECT_THROW(import_policy(to_proto(c), read_weights_text(w), 0.0, 0.0, w), std::runtime_error);
+  std::filesystem::remove(w);
+  std::filesystem::remove(out);
+}
+
+TEST(WeightsImport, MalformedWeightsFilesAreRefusedWithAReason) {
+  const std::string w = temp_path("bad_weights.txt");
+  auto refused = [&](const std::string& text, const std::string& reason) {
+    write_text(w, text);
+    try {
+      read_weights_text(w);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+    }
+  };
+  refused("npz 1\n2 1\n1 2 3\n", "not a weights file");
+  refused("copo-weights 1\n2 x\n1 2 3\n", "line 2");
+  refused("copo-weights 1\n2 1\n1 2\n", "2 parameters, the sizes need 3");
+  refused("copo-weights 1\n2 1\n1 2 3 4\n", "4 parameters, the sizes need 3");
+  refused("copo-weights 1\n2 1\n1 two 3\n", "parameter 1 is not a number");
+  refused("copo-weights 1\n2 0\n1\n", "out of range");
+  write_text(w, "copo-weights 1\n2 1\n1 2 3\n");
+  EXPECT_EQ(read_weights_text(w).params, (std::vector<float>{1, 2, 3}));
+  std::filesystem::remove(w);
 }
 
 }  // namespace

@@ -71,6 +71,27 @@ TEST(SceneBehaviour, PositiveSteeringTurnsLeft) {
   EXPECT_NEAR(scene.last().agents[0].obs[4], 0.65, 1e-3);
 }
 
+// MetaDrive 0.2.5's steering observation (for policies trained there): the [-1, 1] steering
+// divided by 60; nothing else in the observation changes.
+TEST(SceneBehaviour, MetadriveSteeringObservationIsTheOriginalQuirk) {
+  std::vector<std::vector<float>> obs;
+  for (bool quirk : {false, true}) {
+    SceneConfig c = lone_config("roundabout");
+    c.metadrive_steering_obs = quirk;
+    Scene scene(c);
+    ManualSpawn spawn{test::find_road(scene.network(), "west_in"), 1, 10.0, 0.0, 0.0, 8.0, -1};
+    scene.reset(3, {&spawn, 1});
+    std::vector<AgentAction> act = {{0, {0.3f, 0.2f}}};
+    for (int t = 0; t < 5; ++t) scene.step(act);
+    const auto& a = scene.last().agents[0];
+    obs.emplace_back(a.obs, a.obs + scene.obs_dim());
+  }
+  EXPECT_NEAR(obs[0][4], 0.65, 1e-3);
+  EXPECT_NEAR(obs[1][4], (0.3 / 60.0 + 1.0) / 2.0, 1e-5);
+  obs[1][4] = obs[0][4];
+  EXPECT_EQ(obs[0], obs[1]);
+}
+
 class ReachDestination : public ::testing::TestWithParam<std::string> {};
 
 // A vehicle driven along its route by the lane follower reaches each destination and gets +10;
