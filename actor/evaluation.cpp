@@ -42,6 +42,14 @@ EvaluationSummary summarise(std::vector<EpisodeOutcome> episodes) {
   s.life = over([](const EpisodeOutcome& e) { return e.life_mean(); });
   s.success_life = over([](const EpisodeOutcome& e) { return e.success_life_mean(); });
   s.agents = over([](const EpisodeOutcome& e) { return double(e.agents_appeared); });
+  long outs = 0;
+  for (const auto& e : s.episodes)
+    for (int k = 0; k < sim::kOutOfRoadCauses; ++k) outs += e.out_by_cause[k];
+  for (int k = 0; k < sim::kOutOfRoadCauses && outs > 0; ++k) {
+    long n = 0;
+    for (const auto& e : s.episodes) n += e.out_by_cause[k];
+    s.out_cause_share[k] = double(n) / outs;
+  }
   return s;
 }
 
@@ -72,6 +80,8 @@ EpisodeOutcome run_episode(sim::Scene& scene, const TrainConfig& config,
       out.reward_sum += reward[a.id];
       out.life_steps += a.info.age;
       if (a.info.termination == sim::Termination::kSuccess) out.success_life_steps += a.info.age;
+      if (a.info.termination == sim::Termination::kOutOfRoad)
+        ++out.out_by_cause[static_cast<int>(a.info.out_cause)];
     }
     adopt(r);
     if (observer) observer(scene, r);

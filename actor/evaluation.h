@@ -2,6 +2,7 @@
 // Evaluation of a trained population (seed paper's protocol): whole episodes with stochastic
 // actions, every new agent's LCF drawn from the learned distribution, metrics per episode over
 // the learning agents that ended in it (rule-based vehicles of a mixed population excluded).
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ struct EpisodeOutcome {
   double speed_kmh_sum = 0;
   long agent_steps = 0;
   long life_steps = 0, success_life_steps = 0;
+  // The out-of-road endings by cause (sim::OutOfRoadCause).
+  std::array<long, sim::kOutOfRoadCauses> out_by_cause{};
   double speed_kmh_mean() const { return agent_steps ? speed_kmh_sum / agent_steps : 0.0; }
   double life_mean() const { return ended.total() ? double(life_steps) / ended.total() : 0.0; }
   double success_life_mean() const {
@@ -47,6 +50,8 @@ struct EvaluationSummary {
   std::vector<EpisodeOutcome> episodes;
   MeanStd success, crash, out_of_road, max_step, reward, efficiency, safety, failures;
   MeanStd speed_kmh, life, success_life, agents;  // per-episode means; agents: that appeared
+  // Shares of the out-of-road endings by cause, over all episodes.
+  std::array<double, sim::kOutOfRoadCauses> out_cause_share{};
 };
 
 MeanStd mean_std(const std::vector<double>& x);

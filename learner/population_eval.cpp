@@ -180,9 +180,18 @@ std::string print_result_line(const std::string& label, const std::string& scene
                 r.success.std, r.crash.mean, r.crash.std, r.out_of_road.mean, r.out_of_road.std,
                 r.max_step.mean, r.reward.mean, r.reward.std, r.failures.mean, r.failures.std,
                 r.efficiency.mean, r.safety.mean, r.speed_kmh.mean, r.life.mean, r.agents.mean);
-  std::printf("%s\n", buf);
+  std::string line = buf;
+  if (r.out_of_road.mean > 0) {
+    line += " | out of road:";
+    for (int c = 1; c < sim::kOutOfRoadCauses; ++c) {
+      std::snprintf(buf, sizeof buf, " %s %.2f",
+                    sim::out_of_road_cause_name(sim::OutOfRoadCause(c)), r.out_cause_share[c]);
+      line += buf;
+    }
+  }
+  std::printf("%s\n", line.c_str());
   std::fflush(stdout);
-  return buf;
+  return line;
 }
 
 void write_results_json(const std::string& path, const std::string& source, const TrainedPolicy& p,
@@ -202,7 +211,11 @@ void write_results_json(const std::string& path, const std::string& source, cons
       << ", \"failures\": " << ms_json(r.failures) << ", \"speed_kmh\": " << ms_json(r.speed_kmh)
       << ", \"life_steps\": " << ms_json(r.life)
       << ", \"success_life_steps\": " << ms_json(r.success_life)
-      << ", \"agents\": " << ms_json(r.agents) << "}";
+      << ", \"agents\": " << ms_json(r.agents) << ", \"out_of_road_causes\": {";
+    for (int c = 1; c < sim::kOutOfRoadCauses; ++c)
+      j << (c > 1 ? ", " : "") << '"' << sim::out_of_road_cause_name(sim::OutOfRoadCause(c))
+        << "\": " << r.out_cause_share[c];
+    j << "}}";
   }
   j << "]}\n";
   std::ofstream out(path);

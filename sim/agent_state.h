@@ -11,6 +11,12 @@ using AgentId = int32_t;
 
 enum class Termination : uint8_t { kNone, kSuccess, kCrash, kOutOfRoad, kMaxStep };
 const char* termination_name(Termination t);
+// Why an agent was out of road (the first that holds, in this order): off every lane, over a
+// continuous yellow line, over a continuous white line (scenes where that counts), or the
+// scene's own rule (Tollgate: leaving the toll block early).
+enum class OutOfRoadCause : uint8_t { kNone, kOffLanes, kYellowLine, kWhiteLine, kSceneRule };
+inline constexpr int kOutOfRoadCauses = 5;
+const char* out_of_road_cause_name(OutOfRoadCause c);
 
 struct Action {
   float steering = 0.0f;  // [-1, 1], positive steers left; clipped by the scene
@@ -29,6 +35,7 @@ struct AgentState {
   int vehicle = -1;  // physics handle
   AgentPhase phase = AgentPhase::kAlive;
   Termination termination = Termination::kNone;
+  OutOfRoadCause out_cause = OutOfRoadCause::kNone;
   int dead_timer = 0;  // env steps left as a static obstacle
 
   // Route: roads from the spawn road to the destination road; route_pos indexes it.

@@ -28,6 +28,22 @@ const char* termination_name(Termination t) {
   return "unknown";
 }
 
+const char* out_of_road_cause_name(OutOfRoadCause c) {
+  switch (c) {
+    case OutOfRoadCause::kNone:
+      return "none";
+    case OutOfRoadCause::kOffLanes:
+      return "off_lanes";
+    case OutOfRoadCause::kYellowLine:
+      return "yellow_line";
+    case OutOfRoadCause::kWhiteLine:
+      return "white_line";
+    case OutOfRoadCause::kSceneRule:
+      return "scene_rule";
+  }
+  return "unknown";
+}
+
 namespace {
 std::atomic<long> scenes_constructed{0};
 }  // namespace
@@ -356,29 +372,34 @@ void Scene::update_localization(AgentState& a) {
   a.coord = ref.coord;
 }
 
-bool Scene::touches_continuous_line(const AgentState& a) const {
+OutOfRoadCause Scene::continuous_line_touched(const AgentState& a) const {
   const Lane& lane = network_->road(a.road).lanes[a.lane];
   auto counts = [&](LineType t) {
     return t == LineType::kContinuousYellow ||
            (t == LineType::kContinuousWhite && spec_.white_line_out_of_road);
   };
   const bool left = counts(lane.left_line), right = counts(lane.right_line);
-  if (!left && !right) return false;
+  if (!left && !right) return OutOfRoadCause::kNone;
   const VehicleParams& p = physics_->params();
   const Vec2 u = unit_vector(a.heading), n = u.left_normal();
   const Vec2 c{a.x, a.y};
   const double hl = 0.5 * p.chassis_length, hw = 0.5 * p.chassis_width;
   const double half = 0.5 * lane.width();
+  auto cause = [](LineType t) {
+    return t == LineType::kContinuousYellow ? OutOfRoadCause::kYellowLine
+                                            : OutOfRoadCause::kWhiteLine;
+  };
   for (double su : {-hl, hl}) {
     for (double sn : {-hw, hw}) {
       const LaneCoord lc = lane.local(c + u * su + n * sn);
       // A corner beyond either end of the lane is over the next or previous lane, whose lines
       // may differ (the yellow line of an arm stops at the junction box).
       if (lc.s < 0.0 || lc.s > lane.length()) continue;
-      if ((left && lc.l > half) || (right && lc.l < -half)) return true;
+      if (left && lc.l > half) return cause(lane.left_line);
+      if (right && lc.l < -half) return cause(lane.right_line);
     }
   }
-  return false;
+  return OutOfRoadCause::kNone;
 }
 
 void Scene::compute_reward_and_termination(AgentState& a) {
@@ -395,8 +416,10 @@ void Scene::compute_reward_and_termination(AgentState& a) {
       here.success_s >= 0 ? here.success_s : here.lanes[std::max(a.lane, 0)].length() - 5.0;
   if (at_destination && a.coord.s >= success_s) {
     t = Termination::kSuccess;
-  } else if (off_road = a.road < 0 || touches_continuous_line(a); off_road || broke_rule) {
+  } else if (a.out_cause = a.road < 0 ? OutOfRoadCause::kOffLanes : continuous_line_touched(a);
+             (off_road = a.out_cause != OutOfRoadCause::kNone) || broke_rule) {
     t = Termination::kOutOfRoad;
+    if (!off_road) a.out_cause = OutOfRoadCause::kSceneRule;
   } else if (a.crashed) {
     t = Termination::kCrash;
   } else if (a.age >= config_.max_agent_steps) {
@@ -518,7 +541,8 @@ void Scene::finish_result() {
     st.reward = a.spawned_now ? 0.0f : a.reward;
     st.done = a.termination != Termination::kNone;
     st.spawned = a.spawned_now;
-    st.info = {a.termination, a.x, a.y, a.heading, a.speed_kmh, a.progress, a.age, a.on_route};
+    st.info = {a.termination, a.x,        a.y,   a.heading, a.speed_kmh,
+               a.out_cause,   a.progress, a.age, a.on_route};
   }
   result_.episode_step = episode_step_;
   const int h = config_.horizon;

@@ -22,7 +22,8 @@ namespace copo::sim {
 struct AgentInfo {
   Termination termination = Termination::kNone;
   double x = 0, y = 0, heading = 0, speed_kmh = 0;
-  double route_progress = 0;  // [0, 1] along the route
+  OutOfRoadCause out_cause = OutOfRoadCause::kNone;  // with kOutOfRoad
+  double route_progress = 0;                         // [0, 1] along the route
   int age = 0;
   bool on_route = true;
 };
@@ -136,7 +137,8 @@ class Scene {
                     int destination);
   int choose_destination(int road);
   void update_localization(AgentState& a);
-  bool touches_continuous_line(const AgentState& a) const;
+  // The continuous line a corner of the chassis is over (kNone: none that counts).
+  OutOfRoadCause continuous_line_touched(const AgentState& a) const;
   void compute_reward_and_termination(AgentState& a);
   void respawn();
   bool slot_free(const SpawnSlot& slot) const;

@@ -111,7 +111,15 @@ TEST(Evaluation, DrivingStyleMatchesTheStepRecord) {
   EXPECT_LE(e.speed_kmh_mean(), top);
   EXPECT_DOUBLE_EQ(e.life_mean(), double(lives) / ended);
   EXPECT_DOUBLE_EQ(e.success_life_mean(), successes ? double(success_lives) / successes : 0.0);
+  // Every out-of-road ending has a cause, and the shares add up.
+  long outs = 0;
+  for (long n : e.out_by_cause) outs += n;
+  EXPECT_EQ(outs, e.ended.count(sim::Termination::kOutOfRoad));
+  EXPECT_EQ(e.out_by_cause[0], 0);
   const EvaluationSummary s = summarise({e, e});
+  double shares = 0;
+  for (double x : s.out_cause_share) shares += x;
+  EXPECT_NEAR(shares, outs > 0 ? 1.0 : 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(s.life.mean, e.life_mean());
   EXPECT_DOUBLE_EQ(s.speed_kmh.std, 0.0);
   EXPECT_DOUBLE_EQ(s.agents.mean, double(e.agents_appeared));

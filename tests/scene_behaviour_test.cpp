@@ -54,6 +54,10 @@ TEST_P(LeaveRoad, HardSteeringIsOutOfRoad) {
   EXPECT_EQ(end->reward, -10.0f);
   // It left sideways, not by driving off the end of the arm.
   EXPECT_LT(end->info.x, 40.0);
+  // Over the yellow centre line to the left; over the white edge line to the right (before
+  // leaving every lane).
+  EXPECT_EQ(end->info.out_cause,
+            steer > 0 ? OutOfRoadCause::kYellowLine : OutOfRoadCause::kWhiteLine);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothWays, LeaveRoad,
