@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Converts a policy of the authors' released checkpoints (decisionforce/CoPO,
 copo_code/copo/best_checkpoints/*.npz: the TF policy network's fc_1, fc_2, fc_out kernels and
-biases) into the weights file that `copo_export --import-weights` reads.
+biases, or the torch network's hidden layers and logits of the CCPPO ones) into the weights file that `copo_export --import-weights` reads.
 
 Usage: import_authors_policy.py NPZ OUT.txt
 
@@ -42,18 +42,28 @@ def main():
     with zipfile.ZipFile(sys.argv[1]) as z:
         for n in z.namelist():
             arrays[n[:-4] if n.endswith(".npy") else n] = read_npy(z.read(n), n)
-    # The policy's layers: fc_1, fc_2, fc_out, with the suffix the file uses ("" or "_1").
+    # The policy's layers, as (in x out row-major kernel, bias) pairs: TF's fc_1, fc_2, fc_out
+    # with the suffix the file uses ("" or "_1"), or torch's (CCPPO) hidden layers and logits,
+    # whose weights are out x in row-major and are transposed here.
+    layers = None
     for suffix in ("", "_1"):
         names = [f"fc_1{suffix}", f"fc_2{suffix}", f"fc_out{suffix}"]
         keys = [next((k for k in arrays if k.endswith("/" + n + "/kernel")), None) for n in names]
         if all(keys):
+            layers = [(k, arrays[k], arrays[k[:-len("kernel")] + "bias"]) for k in keys]
             break
-    else:
-        sys.exit(f"{sys.argv[1]}: no fc_1, fc_2, fc_out policy layers among {sorted(arrays)}")
+    torch = ["_hidden_layers.0._model.0", "_hidden_layers.1._model.0", "_logits._model.0"]
+    if layers is None and all(n + ".weight" in arrays for n in torch):
+        layers = []
+        for n in torch:
+            (n_out, n_in), w = arrays[n + ".weight"]
+            kernel = tuple(w[o * n_in + i] for i in range(n_in) for o in range(n_out))
+            layers.append((n, ((n_in, n_out), kernel), arrays[n + ".bias"]))
+    if layers is None:
+        sys.exit(f"{sys.argv[1]}: no fc_1, fc_2, fc_out (TF) or hidden and logits (torch) policy "
+                 f"layers among {sorted(arrays)}")
     sizes, params = [], []
-    for k in keys:
-        (n_in, n_out), kernel = arrays[k]
-        (b_out,), bias = arrays[k[:-len("kernel")] + "bias"]
+    for k, ((n_in, n_out), kernel), ((b_out,), bias) in layers:
         if b_out != n_out or (sizes and sizes[-1] != n_in):
             sys.exit(f"{sys.argv[1]}: layer {k} does not chain ({n_in} x {n_out}, bias {b_out})")
         if not sizes:

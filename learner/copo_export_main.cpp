@@ -70,17 +70,26 @@ int main(int argc, char** argv) {
       if (out.empty() || config.empty())
         throw std::runtime_error("--import-weights needs --config and --out");
       const L::TrainConfig tc = L::load_experiment_file(config);
-      L::write_policy_export(out, L::import_policy(L::to_proto(tc), L::read_weights_text(weights),
-                                                   lcf_mean, lcf_std, weights));
-      // It reads back, fits its config and the scene's observations.
-      const L::TrainedPolicy p = L::load_trained_policy(out);
-      const int obs = copo::sim::Scene(p.config.scene).obs_dim() + (p.config.uses_lcf() ? 1 : 0);
-      if (p.policy.input_size() != obs) {
-        fs::remove(out);
-        throw std::runtime_error(
-            weights + ": the policy takes " + std::to_string(p.policy.input_size()) + " inputs, " +
-            p.config.scene.scene + " under " + config + " gives " + std::to_string(obs));
+      // Written beside `out` and checked there (it reads back, fits its config and the scene's
+      // observations) before it replaces anything at `out`.
+      const std::string staged = out + ".importing";
+      L::write_policy_export(
+          staged, L::import_policy(L::to_proto(tc), L::read_weights_text(weights), lcf_mean,
+                                   lcf_std, weights));
+      L::TrainedPolicy p;
+      try {
+        p = L::load_trained_policy(staged);
+        const int obs = copo::sim::Scene(p.config.scene).obs_dim() + (p.config.uses_lcf() ? 1 : 0);
+        if (p.policy.input_size() != obs)
+          throw std::runtime_error(weights + ": the policy takes " +
+                                   std::to_string(p.policy.input_size()) + " inputs, " +
+                                   p.config.scene.scene + " under " + config + " gives " +
+                                   std::to_string(obs));
+      } catch (...) {
+        fs::remove(staged);
+        throw;
       }
+      fs::rename(staged, out);
       std::printf("%s -> %s (%s on %s, LCF %.1f ± %.1f deg)\n", weights.c_str(), out.c_str(),
                   L::algorithm_name(p.config.algorithm), p.config.scene.scene.c_str(),
                   p.lcf.mean_degrees(), p.lcf.stddev_degrees());

@@ -89,6 +89,8 @@ add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/co
 set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")
 add_test(NAME sweep_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(sweep_report PROPERTIES TIMEOUT 600)
+add_test(NAME authors_import COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/authors_import_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(authors_import PROPERTIES TIMEOUT 120)
 
 # A hostile peer for tests/hostile_test.sh: malformed and forged fragments.
 add_executable(copo_inject copo_inject.cpp)
