@@ -52,8 +52,9 @@ struct AgentState {
   double x = 0, y = 0, heading = 0, speed_kmh = 0, steering = 0;
   double last_x = 0, last_y = 0, last_heading = 0;
   float last_action[2] = {0.0f, 0.0f};
-  int age = 0;               // env steps since spawn
-  bool spawned_now = false;  // spawned in the current step: reward 0
+  float action_before_last[2] = {0.0f, 0.0f};  // MetaDrive's observation reads this one
+  int age = 0;                                 // env steps since spawn
+  bool spawned_now = false;                    // spawned in the current step: reward 0
   bool rule_based = false;   // driven by the scene's rule-based driver (not a learning agent)
   bool crashed = false;      // a contact with another vehicle or a booth in this step's substeps
   bool hit_vehicle = false;  // one of those contacts was with another vehicle

@@ -240,6 +240,8 @@ void Scene::apply_actions(std::span<const AgentAction> actions) {
     AgentState& a = agents_[i];
     if (!a.alive()) continue;
     const Action act = clipped(pending_[i]);
+    a.action_before_last[0] = a.last_action[0];
+    a.action_before_last[1] = a.last_action[1];
     a.last_action[0] = act.steering;
     a.last_action[1] = act.throttle;
     physics_->set_control(a.vehicle, control_for(act, a.speed_kmh, physics_->params()));

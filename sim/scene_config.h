@@ -38,6 +38,11 @@ struct SceneConfig {
   // divided by 60, so nearly 0.5 always (sim.md's quirk). For policies trained there (the
   // authors' released checkpoints); ours learn with the real angle.
   bool metadrive_steering_obs = false;
+  // MetaDrive 0.2.5's whole ego state as its StateObservation computes it: the steering quirk
+  // above, the "previous action" entries holding the action before the last one (MetaDrive reads
+  // the oldest entry of a two-action deque), and the lateral position on the lane positive to the
+  // right. For the authors' checkpoints; learning does not depend on these conventions.
+  bool metadrive_ego_obs = false;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

@@ -64,17 +64,20 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
   *o++ = unit((a.speed_kmh + 1.0) / (vp.max_speed_kmh + 1.0));
   // The original divides a value in [-1, 1] by 60 (a quirk); we normalise the real angle, unless
   // asked for the original (policies trained in MetaDrive).
+  const bool md = config_.metadrive_ego_obs;
   const double steer = a.steering / (vp.max_steer_deg * kDegToRad);
-  *o++ = unit(((config_.metadrive_steering_obs ? steer / 60.0 : steer) + 1.0) * 0.5);
-  *o++ = unit((a.last_action[0] + 1.0) * 0.5);
-  *o++ = unit((a.last_action[1] + 1.0) * 0.5);
+  *o++ = unit((((md || config_.metadrive_steering_obs) ? steer / 60.0 : steer) + 1.0) * 0.5);
+  const float* prev = md ? a.action_before_last : a.last_action;
+  *o++ = unit((prev[0] + 1.0) * 0.5);
+  *o++ = unit((prev[1] + 1.0) * 0.5);
   *o++ = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);
   if (layout.lane_line_rays > 0) {
     lane_line_detector_->scan(a.x, a.y, a.heading, layout.lane_line_rays, layout.lane_line_range,
                               o);
     o += layout.lane_line_rays;
   } else {
-    *o++ = unit((lc.l * 2.0 / 4.5 + 1.0) * 0.5);
+    // Our lane coordinate is positive to the left; MetaDrive's is positive to the right.
+    *o++ = unit(((md ? -lc.l : lc.l) * 2.0 / 4.5 + 1.0) * 0.5);
   }
 
   // Navigation: the centre of the current route road's end and of the next road's end.

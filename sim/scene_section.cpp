@@ -14,6 +14,7 @@ proto::SceneSection to_section(const SceneConfig& c) {
   s.set_respawn_rule(c.respawn_rule);
   s.set_tollgate_metadrive_rules(c.tollgate_metadrive_rules);
   s.set_metadrive_steering_obs(c.metadrive_steering_obs);
+  s.set_metadrive_ego_obs(c.metadrive_ego_obs);
   s.set_lidar_range(c.lidar_range);
   s.set_lidar_rays(c.lidar_rays);
   s.set_substeps(c.substeps);
@@ -38,6 +39,7 @@ void apply_section(const proto::SceneSection& s, SceneConfig& c) {
   if (s.has_respawn_rule()) c.respawn_rule = s.respawn_rule();
   if (s.has_tollgate_metadrive_rules()) c.tollgate_metadrive_rules = s.tollgate_metadrive_rules();
   if (s.has_metadrive_steering_obs()) c.metadrive_steering_obs = s.metadrive_steering_obs();
+  if (s.has_metadrive_ego_obs()) c.metadrive_ego_obs = s.metadrive_ego_obs();
   if (s.has_lidar_range()) c.lidar_range = s.lidar_range();
   if (s.has_lidar_rays()) c.lidar_rays = s.lidar_rays();
   if (s.has_substeps()) c.substeps = s.substeps();

@@ -96,6 +96,40 @@ TEST(SceneBehaviour, MetadriveSteeringObservationIsTheOriginalQuirk) {
   EXPECT_EQ(obs[0], obs[1]);
 }
 
+// MetaDrive 0.2.5's whole ego state: the steering quirk, the action before the last one in the
+// "previous action" entries, and the lateral position positive to the right; nothing else changes.
+TEST(SceneBehaviour, MetadriveEgoObservationFollowsItsConventions) {
+  std::vector<std::vector<float>> obs;
+  for (bool quirk : {false, true}) {
+    SceneConfig c = lone_config("roundabout");
+    c.metadrive_ego_obs = quirk;
+    Scene scene(c);
+    // Spawned 0.6 m left of the lane centre, so the lateral entry is well away from 0.5.
+    ManualSpawn spawn{test::find_road(scene.network(), "west_in"), 1, 10.0, 0.6, 0.0, 8.0, -1};
+    scene.reset(3, {&spawn, 1});
+    const Action actions[3] = {{0.1f, 0.5f}, {-0.2f, 0.4f}, {0.3f, 0.2f}};
+    for (const Action& act : actions) {
+      std::vector<AgentAction> step = {{0, act}};
+      scene.step(step);
+    }
+    const auto& a = scene.last().agents[0];
+    obs.emplace_back(a.obs, a.obs + scene.obs_dim());
+  }
+  const std::vector<float>& ours = obs[0];
+  const std::vector<float>& md = obs[1];
+  EXPECT_NEAR(ours[4], (0.3 + 1.0) / 2.0, 1e-3);
+  EXPECT_NEAR(md[4], (0.3 / 60.0 + 1.0) / 2.0, 1e-5);
+  EXPECT_FLOAT_EQ(ours[5], (0.3f + 1.0f) / 2.0f);  // the last action
+  EXPECT_FLOAT_EQ(ours[6], (0.2f + 1.0f) / 2.0f);
+  EXPECT_FLOAT_EQ(md[5], (-0.2f + 1.0f) / 2.0f);  // the one before it
+  EXPECT_FLOAT_EQ(md[6], (0.4f + 1.0f) / 2.0f);
+  EXPECT_GT(ours[8], 0.55f);  // left of the centre: above 0.5 in ours, below in MetaDrive's
+  EXPECT_NEAR(md[8], 1.0f - ours[8], 1e-6);
+  std::vector<float> rest_ours = ours, rest_md = md;
+  for (int i : {4, 5, 6, 8}) rest_ours[i] = rest_md[i] = 0.0f;
+  EXPECT_EQ(rest_ours, rest_md);
+}
+
 class ReachDestination : public ::testing::TestWithParam<std::string> {};
 
 // A vehicle driven along its route by the lane follower reaches each destination and gets +10;
