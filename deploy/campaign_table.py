@@ -5,12 +5,19 @@ last 2 % of env steps, failures per episode, the LCF at the end, Welch t of CoPO
 scene, Table 3 (0/25/50/75 % rule-based vehicles) and the compute each run took.
 
     python3 deploy/campaign_table.py [docs/results/campaign] > table.md
+    python3 deploy/campaign_table.py docs/results/campaign --readme docs/results/README.md
+
+With --readme, the same tables (headings one level down) and the campaign's figures replace the
+part of that Markdown file between the campaign markers (inserted before its first "## " heading
+the first time); the file is rewritten atomically.
 
 Standard library only. A run directory is SCENE_ALGO_sSEED with protocols.csv, progress.csv,
 evaluation.csv and hardware.txt (deploy/collect_run.sh writes them).
 """
+import argparse
 import csv
 import math
+import os
 import pathlib
 import re
 import statistics
@@ -97,17 +104,21 @@ def fmt(m, s):
     return "-" if math.isnan(m) else f"{m:.3f} ± {s:.3f}"
 
 
-def main():
-    root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "docs/results/campaign")
+def render(root):
+    out = []
+
+    def emit(text=""):
+        out.append(text)
+
     runs = [r for d in sorted(root.iterdir()) if d.is_dir() and (d / "protocols.csv").exists()
             for r in [run_summary(d)] if r]
     groups = {}
     for r in runs:
         groups.setdefault((r["scene"], r["algo"]), []).append(r)
-    print("## Table 2: test success (mean ± std over seeds), ours and the paper's\n")
-    print("| scene | algorithm | seeds | final | last 3 | authors' selection | paper | training, last 2 % "
+    emit("## Table 2: test success (mean ± std over seeds), ours and the paper's\n")
+    emit("| scene | algorithm | seeds | final | last 3 | authors' selection | paper | training, last 2 % "
           "| failures / episode (final) | paper | LCF at the end (deg) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    emit("|---|---|---|---|---|---|---|---|---|---|---|")
     for scene in SCENES:
         for algo in sorted({a for s, a in groups if s == scene}):
             g = groups[(scene, algo)]
@@ -115,13 +126,13 @@ def main():
             pub = PUBLISHED.get(algo)
             ps, pf = pub[SCENES.index(scene)] if pub else (float("nan"), float("nan"))
             lcf = [r["lcf_deg"] for r in g if algo.startswith("copo") and not math.isnan(r["lcf_deg"])]
-            print(f"| {scene} | {algo} | {len(g)} | " + " | ".join(cells) +
+            emit(f"| {scene} | {algo} | {len(g)} | " + " | ".join(cells) +
                   f" | {'-' if math.isnan(ps) else f'{ps:.3f}'} | {fmt(*mean_std([r['train_success'] for r in g]))}"
                   f" | {fmt(*mean_std([r['final_failures'] for r in g if 'final_failures' in r]))}"
                   f" | {'-' if math.isnan(pf) else pf} | {fmt(*mean_std(lcf)) if lcf else '-'} |")
-    print("\n## CoPO against IPO (Welch t over seeds, per protocol)\n")
-    print("| scene | seeds CoPO / IPO | final | last 3 | authors' selection |")
-    print("|---|---|---|---|---|")
+    emit("\n## CoPO against IPO (Welch t over seeds, per protocol)\n")
+    emit("| scene | seeds CoPO / IPO | final | last 3 | authors' selection |")
+    emit("|---|---|---|---|---|")
     for scene in SCENES:
         c, i = groups.get((scene, "copo"), []), groups.get((scene, "ipo"), [])
         if not c or not i:
@@ -132,21 +143,21 @@ def main():
             t = welch_t(a, b)
             ts.append(f"{statistics.fmean(a) - statistics.fmean(b):+.3f} (t {t:.2f})"
                       if not math.isnan(t) else "-")
-        print(f"| {scene} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
-    print("\n## Table 3: test success with rule-based vehicles (final policy, mean over seeds)\n")
-    print("| scene | algorithm | seeds | 0 % | 25 % | 50 % | 75 % |")
-    print("|---|---|---|---|---|---|---|")
+        emit(f"| {scene} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
+    emit("\n## Table 3: test success with rule-based vehicles (final policy, mean over seeds)\n")
+    emit("| scene | algorithm | seeds | 0 % | 25 % | 50 % | 75 % |")
+    emit("|---|---|---|---|---|---|---|")
     for (scene, algo), g in sorted(groups.items(), key=lambda kv: (SCENES.index(kv[0][0]), kv[0][1])):
         cols = [statistics.fmean([r["idm"][f] for r in g if f in r["idm"]]) if any(f in r["idm"] for r in g)
                 else float("nan") for f in (0.0, 0.25, 0.5, 0.75)]
-        print(f"| {scene} | {algo} | {len(g)} | " + " | ".join("-" if math.isnan(x) else f"{x:.3f}" for x in cols) + " |")
-    print("\n## Driving style (final policy, 0 % rule-based vehicles; mean ± std over seeds)\n")
-    print("Speed over every step of a learning agent; a life is the steps from spawn to end; agents: "
+        emit(f"| {scene} | {algo} | {len(g)} | " + " | ".join("-" if math.isnan(x) else f"{x:.3f}" for x in cols) + " |")
+    emit("\n## Driving style (final policy, 0 % rule-based vehicles; mean ± std over seeds)\n")
+    emit("Speed over every step of a learning agent; a life is the steps from spawn to end; agents: "
           "learning agents that appeared in an episode. The authors' rows are their released "
           "evaluations of their Intersection runs (one file per run, 20 episodes each).\n")
-    print("| scene | algorithm | runs | success | crash | failures / episode | speed (km/h) | life (steps) "
+    emit("| scene | algorithm | runs | success | crash | failures / episode | speed (km/h) | life (steps) "
           "| life of a success (steps) | agents / episode |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    emit("|---|---|---|---|---|---|---|---|---|---|")
     cols = ("success_mean", "crash_mean", "failures_mean") + STYLE
     rows = [((scene, algo), [r["style"] for r in g if "speed_kmh_mean" in r["style"]])
             for (scene, algo), g in sorted(groups.items(), key=lambda kv: (SCENES.index(kv[0][0]), kv[0][1]))]
@@ -155,18 +166,79 @@ def main():
         if not v:
             continue
         cells = [mean_std([x[c] for x in v]) for c in cols]
-        print(f"| {scene} | {algo} | {len(v)} | " + " | ".join(
+        emit(f"| {scene} | {algo} | {len(v)} | " + " | ".join(
             f"{m:.3f} ± {sd:.3f}" if c in cols[:2] else f"{m:.1f} ± {sd:.1f}" for c, (m, sd) in zip(cols, cells)) + " |")
     total = sum(r["compute_s"] for r in runs)
-    print("\n## Compute\n")
-    print("| run | CPU | env steps | compute (h) | env steps/s |")
-    print("|---|---|---|---|---|")
+    emit("\n## Compute\n")
+    emit("| run | CPU | env steps | compute (h) | env steps/s |")
+    emit("|---|---|---|---|---|")
     for r in runs:
-        print(f"| {r['scene']}_{r['algo']}_s{r['seed']} | {r['cpu']} | {r['env_steps']} | "
+        emit(f"| {r['scene']}_{r['algo']}_s{r['seed']} | {r['cpu']} | {r['env_steps']} | "
               f"{r['compute_s'] / 3600:.2f} | {r['env_steps'] / max(r['compute_s'], 1e-9):.0f} |")
-    print(f"\n{len(runs)} runs, {total / 3600:.1f} CPU-hours of sampling and updates in all (one "
+    emit(f"\n{len(runs)} runs, {total / 3600:.1f} CPU-hours of sampling and updates in all (one "
           f"core each), {total / 3600 / max(1, len(runs)):.2f} h per 1 M-step run, against the "
           f"authors' 4.6 h per 1 M-step run.")
+    return "\n".join(out) + "\n", runs
+
+
+BEGIN = "<!-- campaign tables: begin (deploy/campaign_table.py --readme) -->"
+END = "<!-- campaign tables: end -->"
+
+
+def readme_section(root, readme, tables, runs, command):
+    rel = os.path.relpath(root, readme.parent)  # links are relative to the Markdown file
+    lines = [BEGIN, "## The 1 M-step campaign (issue 17)", "",
+             f"The runs collected in `{root}` ({len(runs)} so far): the same tables as its "
+             f"`tables.md`, put here by `{command}`. The plan, the protocols and the differences "
+             f"from the paper are in its `README.md`. The sections after this one are the earlier "
+             f"runs of `deploy/report.sh` (1-3 seeds).", ""]
+    for line in tables.splitlines():
+        lines.append("#" + line if line.startswith("## ") else line)
+    figures = [s for s in SCENES if (root / f"fig2_{s}.png").exists()]
+    if figures:
+        lines += ["", "### Figure 2 (training success) and the LCF, per scene", ""]
+        for s in figures:
+            lines.append(f"![{s}: training success]({rel}/fig2_{s}.png)")
+            if (root / f"lcf_{s}.png").exists():
+                lines.append(f"![{s}: LCF mean]({rel}/lcf_{s}.png)")
+    lines.append(END)
+    return "\n".join(lines) + "\n"
+
+
+def update_readme(readme, section):
+    text = readme.read_text()
+    if BEGIN in text and END in text:
+        head, rest = text.split(BEGIN, 1)
+        tail = rest.split(END, 1)[1].lstrip("\n")
+        text = head + section + "\n" + tail
+    elif BEGIN in text or END in text:
+        raise SystemExit(f"{readme}: only one of the campaign markers is there; fix it by hand")
+    else:
+        at = text.find("\n## ")
+        at = len(text) if at < 0 else at + 1
+        text = text[:at] + section + "\n" + text[at:]
+    staged = readme.with_name(readme.name + ".staged")
+    staged.write_text(text)
+    os.replace(staged, readme)
+
+
+def main():
+    ap = argparse.ArgumentParser(description="The campaign's tables (issue 17).")
+    ap.add_argument("root", nargs="?", default="docs/results/campaign")
+    ap.add_argument("--readme", help="put the tables into this Markdown file instead of printing")
+    args = ap.parse_args()
+    root = pathlib.Path(args.root)
+    if not root.is_dir():
+        raise SystemExit(f"{root}: not a directory of collected runs")
+    tables, runs = render(root)
+    if args.readme:
+        readme = pathlib.Path(args.readme)
+        if not readme.exists():
+            raise SystemExit(f"{readme}: no such file")
+        command = f"python3 deploy/campaign_table.py {args.root} --readme {args.readme}"
+        update_readme(readme, readme_section(root, readme, tables, runs, command))
+    else:
+        sys.stdout.write(tables)
 
 
 if __name__ == "__main__":

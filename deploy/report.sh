@@ -297,4 +297,8 @@ done
     done
   done
 } > "$OUT/README.md"
+# The 1 M-step campaign's tables (issue 17) go first when its collected runs are beside the report.
+if compgen -G "$OUT/campaign/*/protocols.csv" > /dev/null; then
+  python3 "$ROOT/deploy/campaign_table.py" "$OUT/campaign" --readme "$OUT/README.md"
+fi
 echo "report: $OUT/README.md" >&2

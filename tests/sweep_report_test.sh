@@ -152,6 +152,24 @@ for a in copo ipo; do
 done
 sed -n '/^## Driving style/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot | ipo | 1 | [0-9.]* ± 0.000 | " \
   || fail "no driving-style row: $(cat "$TMP/tables.md")"
+# --readme puts the same tables into a results README before its first section, and replaces
+# them there on the next run; a README with one marker only is refused and left as it was.
+printf '# Results\n\nintro\n\n## Earlier runs\n\nkept\n' > "$TMP/README.md"
+python3 "$ROOT/deploy/campaign_table.py" "$TMP/collected" --readme "$TMP/README.md" || fail "--readme failed"
+cp "$TMP/README.md" "$TMP/README.first"
+python3 "$ROOT/deploy/campaign_table.py" "$TMP/collected" --readme "$TMP/README.md" || fail "--readme (again) failed"
+cmp -s "$TMP/README.md" "$TMP/README.first" || fail "--readme is not idempotent: $(diff "$TMP/README.first" "$TMP/README.md")"
+grep -q "^### Table 2: " "$TMP/README.md" && grep -q "^| parking_lot | copo | 1 | " "$TMP/README.md" \
+  || fail "--readme: no tables: $(cat "$TMP/README.md")"
+order="$(grep -e '^intro$' -e '^## The 1 M-step campaign' -e '^## Earlier runs$' -e '^kept$' "$TMP/README.md" | tr '\n' '|')"
+[ "$order" = "intro|## The 1 M-step campaign (issue 17)|## Earlier runs|kept|" ] \
+  || fail "--readme: sections out of place: $(cat "$TMP/README.md")"
+printf '# Results\n<!-- campaign tables: begin (deploy/campaign_table.py --readme) -->\n' > "$TMP/README.md"
+cp "$TMP/README.md" "$TMP/README.first"
+python3 "$ROOT/deploy/campaign_table.py" "$TMP/collected" --readme "$TMP/README.md" > "$TMP/log" 2>&1 \
+  && fail "a README with one marker was accepted"
+grep -q "only one of the campaign markers" "$TMP/log" || fail "--readme: no reason given: $(cat "$TMP/log")"
+cmp -s "$TMP/README.md" "$TMP/README.first" || fail "--readme changed a refused README"
 # Re-evaluating the collected runs changes nothing (the evaluation is deterministic); a changed
 # figure in a committed evaluation is caught and left alone.
 bash "$ROOT/deploy/campaign_reevaluate.sh" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 || fail "re-evaluation failed: $(cat "$TMP/log")"
