@@ -54,7 +54,7 @@ EOF
     differ=$((differ + 1))
     continue
   fi
-  cp "$tmp/evaluation.csv" "$run/evaluation.csv"
+  cp "$tmp/evaluation.csv" "$run/evaluation.csv.staged" && mv "$run/evaluation.csv.staged" "$run/evaluation.csv"
   updated=$((updated + 1))
 done
 echo "campaign_reevaluate.sh: $updated updated, $current already current, $differ differ" >&2

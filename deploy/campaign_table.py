@@ -56,6 +56,9 @@ def run_summary(d):
     out["env_steps"] = last
     out["lcf_deg"] = float(prog[-1]["lcf_mean_deg"]) if prog[-1].get("lcf_mean_deg") else float("nan")
     out["compute_s"] = sum(float(r["sample_s"]) + float(r["update_s"]) for r in prog)
+    # elapsed_s starts again at each resume: the wall-clock is the sum of the segments' ends.
+    elapsed = [float(r["elapsed_s"]) for r in prog]
+    out["wall_s"] = sum(a for a, b in zip(elapsed, elapsed[1:]) if b < a) + elapsed[-1]
     evaluation = read_csv(d / "evaluation.csv")
     out["idm"] = {float(r["idm_fraction"]): float(r["success_mean"]) for r in evaluation}
     # Driving style at 0 % rule-based vehicles, where the evaluation has it (newer copo_eval).
@@ -64,7 +67,10 @@ def run_summary(d):
     out["style"].update({k: float(plain[k]) for k in ("success_mean", "crash_mean", "failures_mean")
                          if plain.get(k) and "speed_kmh_mean" in plain})
     hw = (d / "hardware.txt").read_text() if (d / "hardware.txt").exists() else ""
-    out["cpu"] = next((l.split(":", 1)[1].strip() for l in hw.splitlines() if l.startswith("cpu:")), "?")
+    def field(name):
+        return next((l.split(":", 1)[1].strip() for l in hw.splitlines() if l.startswith(name + ":")), "?")
+
+    out["cpu"], out["cores"], out["build"] = field("cpu"), field("cores"), field("build")
     return out
 
 
@@ -170,11 +176,15 @@ def render(root):
             f"{m:.3f} ± {sd:.3f}" if c in cols[:2] else f"{m:.1f} ± {sd:.1f}" for c, (m, sd) in zip(cols, cells)) + " |")
     total = sum(r["compute_s"] for r in runs)
     emit("\n## Compute\n")
-    emit("| run | CPU | env steps | compute (h) | env steps/s |")
-    emit("|---|---|---|---|---|")
+    emit("Compute: the learner's sampling and update seconds (progress.csv). Wall-clock: the run's "
+         "elapsed time, summed over its segments where it was stopped and resumed (the time between "
+         "segments not counted). Cores: the machine's, and the run's threads.\n")
+    emit("| run | CPU | cores | build | env steps | compute (h) | wall-clock (h) | env steps/s |")
+    emit("|---|---|---|---|---|---|---|---|")
     for r in runs:
-        emit(f"| {r['scene']}_{r['algo']}_s{r['seed']} | {r['cpu']} | {r['env_steps']} | "
-              f"{r['compute_s'] / 3600:.2f} | {r['env_steps'] / max(r['compute_s'], 1e-9):.0f} |")
+        emit(f"| {r['scene']}_{r['algo']}_s{r['seed']} | {r['cpu']} | {r['cores']} | {r['build']} | "
+             f"{r['env_steps']} | {r['compute_s'] / 3600:.2f} | {r['wall_s'] / 3600:.2f} | "
+             f"{r['env_steps'] / max(r['compute_s'], 1e-9):.0f} |")
     emit(f"\n{len(runs)} runs, {total / 3600:.1f} CPU-hours of sampling and updates in all (one "
           f"core each), {total / 3600 / max(1, len(runs)):.2f} h per 1 M-step run, against the "
           f"authors' 4.6 h per 1 M-step run.")

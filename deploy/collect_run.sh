@@ -42,6 +42,16 @@ export OMP_NUM_THREADS=1
   echo "env_steps_per_s_last_segment: $(csv_last "$RUN/progress.csv" env_steps_per_s)"
   echo "collected: $(date -u +%FT%TZ)"
 } > "$tmp/hardware.txt"
-mkdir -p "$out"
-cp "$RUN/progress.csv" "$RUN/policy.bin" "$tmp/protocols.csv" "$tmp/evaluation.csv" "$tmp/hardware.txt" "$out/"
+# Staged beside DEST/RUN and renamed into place: a lane stopped while collecting leaves either
+# the old collection or the new one, never a part (campaign.sh counts a run with protocols.csv
+# as collected).
+mkdir -p "$DEST"
+stage="$out.staged.$$"
+rm -rf "$stage" && mkdir "$stage"
+cp "$RUN/progress.csv" "$RUN/policy.bin" "$tmp/protocols.csv" "$tmp/evaluation.csv" "$tmp/hardware.txt" "$stage/"
+if [ -d "$out" ]; then
+  mv "$out" "$out.old.$$" && mv "$stage" "$out" && rm -rf "$out.old.$$"
+else
+  mv "$stage" "$out"
+fi
 echo "collected $RUN -> $out" >&2

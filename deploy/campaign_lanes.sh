@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# Campaign lanes (issue 17): deploy/campaign.sh started in the background once per lane, from a
+# frozen copy of the binaries and of deploy/, so that rebuilding or editing the tree does not
+# touch a run in flight. The lanes share the plan (sweep.sh locks each run) and outlive the shell.
+# Usage: deploy/campaign_lanes.sh start|status|stop [--lanes N] [--out runs/campaign]
+#          [--collect docs/results/campaign] [--freeze DIR] [--refreeze]
+#   start      freeze (once: DIR is kept across starts unless --refreeze) and start N lanes
+#              (default: one per core), each with nice 19; a lane already running is kept
+#   status     the lanes (pid, state, what each trains) and the plan's tally (campaign.sh --status)
+#   stop       SIGTERM to each lane's scripts, then to its copo_train, which ends its step, writes
+#              its checkpoint and exits: the next start resumes every run where it stopped; waits
+#              up to 60 s
+#   --freeze   where the frozen copy and the lane logs and pids live (default: OUT/.frozen)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+CMD="${1:-}"
+[ $# -gt 0 ] && shift
+case "$CMD" in -h|--help) sed -n '2,13p' "$0"; exit 0 ;; esac
+OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" FREEZE="" LANES="$(nproc)" REFREEZE=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --lanes) LANES="${2:?--lanes needs a number}"; shift 2 ;;
+    --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
+    --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
+    --freeze) FREEZE="${2:?--freeze needs a directory}"; shift 2 ;;
+    --refreeze) REFREEZE=1; shift ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    *) echo "campaign_lanes.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ "$LANES" =~ ^[1-9][0-9]*$ ]] || { echo "campaign_lanes.sh: --lanes '$LANES' is not a positive number" >&2; exit 2; }
+mkdir -p "$OUT" "$COLLECT"
+OUT="$(cd "$OUT" && pwd)" COLLECT="$(cd "$COLLECT" && pwd)"
+FREEZE="${FREEZE:-$OUT/.frozen}"
+TOOLS="copo_train copo_export copo_eval copo_plot"
+
+alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2> /dev/null; }
+
+freeze() {
+  if [ -x "$FREEZE/build/learner/copo_train" ] && [ -d "$FREEZE/root/deploy" ] && [ "$REFREEZE" -eq 0 ]; then
+    echo "campaign_lanes.sh: using the frozen copy in $FREEZE (built $(cat "$FREEZE/frozen_at"))" >&2
+    return
+  fi
+  for t in $TOOLS; do
+    [ -x "$BUILD/learner/$t" ] || { echo "campaign_lanes.sh: $BUILD/learner/$t is missing: run deploy/build.sh" >&2; exit 2; }
+  done
+  # Staged and renamed, so that a failed copy leaves the old freeze whole.
+  local stage="$FREEZE.staged.$$"
+  rm -rf "$stage" && mkdir -p "$stage/build/learner" "$stage/root"
+  for t in $TOOLS; do cp "$BUILD/learner/$t" "$stage/build/learner/"; done
+  cp "$BUILD/CMakeCache.txt" "$stage/build/" 2> /dev/null || true
+  cp -r "$ROOT/deploy" "$stage/root/"
+  echo "$(date -u +%FT%TZ) from $(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo '?')" > "$stage/frozen_at"
+  if [ -d "$FREEZE" ]; then  # a refreeze keeps the lanes' logs
+    cp "$FREEZE"/lane*.log "$stage/" 2> /dev/null || true
+    rm -rf "$FREEZE"
+  fi
+  mv "$stage" "$FREEZE"
+  echo "campaign_lanes.sh: froze $BUILD and deploy/ into $FREEZE" >&2
+}
+
+case "$CMD" in
+  start)
+    for k in $(seq 1 "$LANES"); do
+      if alive "$FREEZE/lane$k.pid"; then
+        [ "$REFREEZE" -eq 0 ] || { echo "campaign_lanes.sh: lane $k is running: stop the lanes before --refreeze" >&2; exit 2; }
+      fi
+    done
+    freeze
+    for k in $(seq 1 "$LANES"); do
+      if alive "$FREEZE/lane$k.pid"; then
+        echo "lane $k: already running (pid $(cat "$FREEZE/lane$k.pid"))"
+        continue
+      fi
+      # setsid: a process group of its own (stop signals it whole) that outlives this shell.
+      COPO_BUILD_DIR="$FREEZE/build" setsid nohup nice -n 19 bash "$FREEZE/root/deploy/campaign.sh" \
+        --out "$OUT" --collect "$COLLECT" >> "$FREEZE/lane$k.log" 2>&1 < /dev/null &
+      echo $! > "$FREEZE/lane$k.pid"
+      # The group's share of the CPU against other sessions' groups (Linux autogroups).
+      echo 19 > "/proc/$!/autogroup" 2> /dev/null || true
+      echo "lane $k: started (pid $!, log $FREEZE/lane$k.log)"
+      sleep 2  # the lanes take the plan's runs one after the other
+    done
+    ;;
+  status)
+    any=0
+    for f in "$FREEZE"/lane*.pid; do
+      [ -f "$f" ] || continue
+      any=1 k="$(basename "$f" .pid)"
+      if alive "$f"; then
+        run="$(pgrep -g "$(cat "$f")" -a copo_train 2> /dev/null | grep -o -- '--run-dir [^ ]*' | head -1 | cut -d' ' -f2 || true)"
+        echo "$k: running (pid $(cat "$f"))${run:+, training $(basename "$run")}"
+      else
+        echo "$k: not running"
+      fi
+    done
+    [ "$any" -eq 1 ] || echo "no lanes started from $FREEZE"
+    [ -x "$FREEZE/build/learner/copo_export" ] && export COPO_BUILD_DIR="$FREEZE/build"
+    bash "$ROOT/deploy/campaign.sh" --out "$OUT" --collect "$COLLECT" --status | tail -1
+    ;;
+  stop)
+    pids=()
+    for f in "$FREEZE"/lane*.pid; do
+      [ -f "$f" ] || continue
+      if alive "$f"; then
+        pg="$(cat "$f")"
+        # The scripts first, so that none goes on to the next run; then copo_train, which ends
+        # its step and writes its checkpoint while tee still carries its log (a dead tee would
+        # end it with SIGPIPE before the checkpoint).
+        for p in $(pgrep -g "$pg"); do
+          case "$(ps -o comm= -p "$p" 2> /dev/null)" in
+            copo_train | tee) ;;
+            *) kill -TERM "$p" 2> /dev/null || true ;;
+          esac
+        done
+        pkill -TERM -g "$pg" -x copo_train 2> /dev/null || true
+        pids+=("$pg")
+      fi
+    done
+    [ ${#pids[@]} -gt 0 ] || { echo "no lane running"; exit 0; }
+    for _ in $(seq 1 60); do
+      left=0
+      for p in "${pids[@]}"; do pgrep -g "$p" > /dev/null && left=$((left + 1)); done
+      [ "$left" -eq 0 ] && { echo "stopped ${#pids[@]} lane(s)"; exit 0; }
+      sleep 1
+    done
+    echo "campaign_lanes.sh: $left lane(s) still running after 60 s" >&2
+    exit 1
+    ;;
+  *)
+    echo "usage: deploy/campaign_lanes.sh start|status|stop [options] (see --help)" >&2
+    exit 2
+    ;;
+esac

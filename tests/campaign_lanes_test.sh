@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# deploy/campaign_lanes.sh: a lane started from a frozen copy trains the plan's first run in the
+# background, status names it, a second start keeps it, --refreeze is refused while it runs,
+# and stop ends the whole process group with the run's checkpoint written, so a start resumes.
+set -uo pipefail
+ROOT="${1:?source dir}" BUILD="${2:?build dir}"
+export COPO_BUILD_DIR="$BUILD"
+TMP="$(mktemp -d)"
+LANES=(bash "$ROOT/deploy/campaign_lanes.sh")
+OPTS=(--lanes 1 --out "$TMP/camp" --collect "$TMP/collected" --freeze "$TMP/frozen")
+cleanup() { "${LANES[@]}" stop "${OPTS[@]}" > /dev/null 2>&1; rm -rf "$TMP"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; [ -f "$TMP/frozen/lane1.log" ] && tail -20 "$TMP/frozen/lane1.log"; exit 1; }
+
+"${LANES[@]}" start --lanes 0 "${OPTS[@]:2}" > "$TMP/log" 2>&1 && fail "--lanes 0 was accepted"
+grep -q "not a positive number" "$TMP/log" || fail "--lanes 0: no reason: $(cat "$TMP/log")"
+"${LANES[@]}" start "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "start: $(cat "$TMP/log")"
+grep -q "lane 1: started" "$TMP/log" || fail "start: $(cat "$TMP/log")"
+[ -x "$TMP/frozen/build/learner/copo_train" ] && [ -f "$TMP/frozen/root/deploy/campaign.sh" ] || fail "no frozen copy"
+run="$TMP/camp/intersection_copo_s5"
+for _ in $(seq 1 240); do
+  [ "$(wc -l < "$run/progress.csv" 2> /dev/null || echo 0)" -ge 2 ] && break
+  sleep 1
+done
+[ "$(wc -l < "$run/progress.csv" 2> /dev/null || echo 0)" -ge 2 ] || fail "the lane wrote no training iteration in 240 s"
+"${LANES[@]}" status "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "status: $(cat "$TMP/log")"
+grep -q "^lane1: running (pid [0-9]*), training intersection_copo_s5$" "$TMP/log" || fail "status: $(cat "$TMP/log")"
+grep -q "^0 of [0-9]* runs collected" "$TMP/log" || fail "status tally: $(cat "$TMP/log")"
+"${LANES[@]}" start "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "second start: $(cat "$TMP/log")"
+grep -q "lane 1: already running" "$TMP/log" || fail "second start: $(cat "$TMP/log")"
+"${LANES[@]}" start --refreeze "${OPTS[@]}" > "$TMP/log" 2>&1 && fail "--refreeze was accepted with a lane running"
+grep -q "stop the lanes before --refreeze" "$TMP/log" || fail "--refreeze: no reason: $(cat "$TMP/log")"
+pgid="$(cat "$TMP/frozen/lane1.pid")"
+"${LANES[@]}" stop "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "stop: $(cat "$TMP/log")"
+grep -q "stopped 1 lane(s)" "$TMP/log" || fail "stop: $(cat "$TMP/log")"
+pgrep -g "$pgid" > /dev/null && fail "processes of the lane are left: $(pgrep -g "$pgid" -a)"
+[ -s "$run/checkpoint.bin" ] || fail "stopping the lane wrote no checkpoint"
+"${LANES[@]}" status "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "status after stop: $(cat "$TMP/log")"
+grep -q "^lane1: not running$" "$TMP/log" || fail "status after stop: $(cat "$TMP/log")"
+echo "campaign lanes: PASS"
