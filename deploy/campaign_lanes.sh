@@ -76,10 +76,16 @@ case "$CMD" in
       # setsid: a process group of its own (stop signals it whole) that outlives this shell.
       COPO_BUILD_DIR="$FREEZE/build" setsid nohup nice -n 19 bash "$FREEZE/root/deploy/campaign.sh" \
         --out "$OUT" --collect "$COLLECT" >> "$FREEZE/lane$k.log" 2>&1 < /dev/null &
-      echo $! > "$FREEZE/lane$k.pid"
-      # The group's share of the CPU against other sessions' groups (Linux autogroups).
-      echo 19 > "/proc/$!/autogroup" 2> /dev/null || true
-      echo "lane $k: started (pid $!, log $FREEZE/lane$k.log)"
+      pid=$!
+      echo "$pid" > "$FREEZE/lane$k.pid"
+      # The lane's share of the CPU against other sessions (Linux autogroups): only once it leads
+      # its own session, or the write would lower the autogroup of this shell instead.
+      for _ in $(seq 1 50); do
+        [ "$(ps -o sid= -p "$pid" 2> /dev/null | tr -d ' ')" = "$pid" ] && break
+        sleep 0.1
+      done
+      [ "$(ps -o sid= -p "$pid" 2> /dev/null | tr -d ' ')" = "$pid" ] && echo 19 > "/proc/$pid/autogroup" 2> /dev/null || true
+      echo "lane $k: started (pid $pid, log $FREEZE/lane$k.log)"
       sleep 2  # the lanes take the plan's runs one after the other
     done
     ;;

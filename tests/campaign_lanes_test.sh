@@ -14,8 +14,14 @@ fail() { echo "FAIL: $*"; [ -f "$TMP/frozen/lane1.log" ] && tail -20 "$TMP/froze
 
 "${LANES[@]}" start --lanes 0 "${OPTS[@]:2}" > "$TMP/log" 2>&1 && fail "--lanes 0 was accepted"
 grep -q "not a positive number" "$TMP/log" || fail "--lanes 0: no reason: $(cat "$TMP/log")"
+own_group="$(cat /proc/self/autogroup 2> /dev/null || true)"
 "${LANES[@]}" start "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "start: $(cat "$TMP/log")"
 grep -q "lane 1: started" "$TMP/log" || fail "start: $(cat "$TMP/log")"
+# The lane's autogroup is lowered, not the caller's (where the kernel has autogroups).
+[ "$(cat /proc/self/autogroup 2> /dev/null || true)" = "$own_group" ] || fail "start changed the caller's autogroup: $(cat /proc/self/autogroup)"
+if [ -f "/proc/$(cat "$TMP/frozen/lane1.pid")/autogroup" ]; then
+  grep -q "nice 19" "/proc/$(cat "$TMP/frozen/lane1.pid")/autogroup" || fail "lane autogroup: $(cat "/proc/$(cat "$TMP/frozen/lane1.pid")/autogroup")"
+fi
 [ -x "$TMP/frozen/build/learner/copo_train" ] && [ -f "$TMP/frozen/root/deploy/campaign.sh" ] || fail "no frozen copy"
 run="$TMP/camp/intersection_copo_s5"
 for _ in $(seq 1 240); do
