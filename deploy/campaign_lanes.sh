@@ -35,7 +35,8 @@ OUT="$(cd "$OUT" && pwd)" COLLECT="$(cd "$COLLECT" && pwd)"
 FREEZE="${FREEZE:-$OUT/.frozen}"
 TOOLS="copo_train copo_export copo_eval copo_plot"
 
-alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2> /dev/null; }
+# A lane is alive when its pid runs campaign.sh (a pid file from before a reboot may name another).
+alive() { [ -f "$1" ] && ps -o args= -p "$(cat "$1")" 2> /dev/null | grep -q "deploy/campaign.sh"; }
 
 freeze() {
   if [ -x "$FREEZE/build/learner/copo_train" ] && [ -d "$FREEZE/root/deploy" ] && [ "$REFREEZE" -eq 0 ]; then
@@ -62,9 +63,10 @@ freeze() {
 
 case "$CMD" in
   start)
-    for k in $(seq 1 "$LANES"); do
-      if alive "$FREEZE/lane$k.pid"; then
-        [ "$REFREEZE" -eq 0 ] || { echo "campaign_lanes.sh: lane $k is running: stop the lanes before --refreeze" >&2; exit 2; }
+    for f in "$FREEZE"/lane*.pid; do
+      if [ "$REFREEZE" -eq 1 ] && alive "$f"; then
+        echo "campaign_lanes.sh: $(basename "$f" .pid) is running: stop the lanes before --refreeze" >&2
+        exit 2
       fi
     done
     freeze

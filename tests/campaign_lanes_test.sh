@@ -35,7 +35,7 @@ grep -q "^0 of [0-9]* runs collected" "$TMP/log" || fail "status tally: $(cat "$
 "${LANES[@]}" start "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "second start: $(cat "$TMP/log")"
 grep -q "lane 1: already running" "$TMP/log" || fail "second start: $(cat "$TMP/log")"
 "${LANES[@]}" start --refreeze "${OPTS[@]}" > "$TMP/log" 2>&1 && fail "--refreeze was accepted with a lane running"
-grep -q "stop the lanes before --refreeze" "$TMP/log" || fail "--refreeze: no reason: $(cat "$TMP/log")"
+grep -q "lane1 is running: stop the lanes before --refreeze" "$TMP/log" || fail "--refreeze: no reason: $(cat "$TMP/log")"
 pgid="$(cat "$TMP/frozen/lane1.pid")"
 "${LANES[@]}" stop "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "stop: $(cat "$TMP/log")"
 grep -q "stopped 1 lane(s)" "$TMP/log" || fail "stop: $(cat "$TMP/log")"
