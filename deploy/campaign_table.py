@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The campaign's tables (issue 17) from what is committed in docs/results/campaign: the paper's
 Table 2 side by side with ours under the three test protocols, the training success over the
-last 2 % of env steps, failures per episode, the LCF at the end, Welch t of CoPO against IPO per
-scene, Table 3 (0/25/50/75 % rule-based vehicles) and the compute each run took.
+last 2 % of env steps, failures per episode, the LCF at the end, Welch t and a bootstrap interval of CoPO
+against IPO per scene, Table 3 (0/25/50/75 % rule-based vehicles) and the compute each run took.
 
     python3 deploy/campaign_table.py [docs/results/campaign] > table.md
     python3 deploy/campaign_table.py docs/results/campaign --readme docs/results/README.md
@@ -19,6 +19,7 @@ import csv
 import math
 import os
 import pathlib
+import random
 import re
 import statistics
 import sys
@@ -106,6 +107,19 @@ def welch_t(a, b):
     return (statistics.fmean(a) - statistics.fmean(b)) / math.sqrt(va + vb) if va + vb > 0 else float("nan")
 
 
+def bootstrap_ci(a, b, resamples=10000, level=0.95):
+    """Percentile bootstrap interval of mean(a) - mean(b), resampling each group's seeds with
+    replacement; a fixed generator, so that the table is the same on every run."""
+    if len(a) < 2 or len(b) < 2:
+        return float("nan"), float("nan")
+    rng = random.Random(0)
+    diffs = sorted(statistics.fmean(rng.choices(a, k=len(a))) - statistics.fmean(rng.choices(b, k=len(b)))
+                   for _ in range(resamples))
+    lo = diffs[int((1 - level) / 2 * resamples)]
+    hi = diffs[min(resamples - 1, int((1 + level) / 2 * resamples))]
+    return lo, hi
+
+
 def fmt(m, s):
     return "-" if math.isnan(m) else f"{m:.3f} ± {s:.3f}"
 
@@ -137,6 +151,8 @@ def render(root):
                   f" | {fmt(*mean_std([r['final_failures'] for r in g if 'final_failures' in r]))}"
                   f" | {'-' if math.isnan(pf) else pf} | {fmt(*mean_std(lcf)) if lcf else '-'} |")
     emit("\n## CoPO against IPO (Welch t over seeds, per protocol)\n")
+    emit("The difference of the means, its Welch t, and a 95 % percentile bootstrap interval "
+         "(10,000 resamples of the seeds of each algorithm).\n")
     emit("| scene | seeds CoPO / IPO | final | last 3 | authors' selection |")
     emit("|---|---|---|---|---|")
     for scene in SCENES:
@@ -147,8 +163,9 @@ def render(root):
         for p in PROTOCOLS:
             a, b = [r[p] for r in c if p in r], [r[p] for r in i if p in r]
             t = welch_t(a, b)
-            ts.append(f"{statistics.fmean(a) - statistics.fmean(b):+.3f} (t {t:.2f})"
-                      if not math.isnan(t) else "-")
+            lo, hi = bootstrap_ci(a, b)
+            ts.append(f"{statistics.fmean(a) - statistics.fmean(b):+.3f} (t {t:.2f}; "
+                      f"{lo:+.3f} to {hi:+.3f})" if not math.isnan(t) else "-")
         emit(f"| {scene} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
     emit("\n## Table 3: test success with rule-based vehicles (final policy, mean over seeds)\n")
     emit("| scene | algorithm | seeds | 0 % | 25 % | 50 % | 75 % |")

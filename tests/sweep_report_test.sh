@@ -152,6 +152,19 @@ for a in copo ipo; do
 done
 sed -n '/^## Driving style/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot | ipo | 1 | [0-9.]* ± 0.000 | " \
   || fail "no driving-style row: $(cat "$TMP/tables.md")"
+# The bootstrap interval of CoPO - IPO: inside the range of resampled means, around the
+# difference, the same on every call, and none for one seed.
+python3 - "$ROOT/deploy/campaign_table.py" <<'PY' || fail "bootstrap interval"
+import importlib.util, math, sys
+spec = importlib.util.spec_from_file_location("campaign_table", sys.argv[1])
+m = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(m)
+a, b = [0.6, 0.7, 0.8, 0.9], [0.5, 0.5, 0.6, 0.4]
+lo, hi = m.bootstrap_ci(a, b)
+assert 0.0 <= lo < 0.25 < hi <= 0.5, (lo, hi)
+assert (lo, hi) == m.bootstrap_ci(a, b)
+assert all(math.isnan(x) for x in m.bootstrap_ci([0.5], b))
+PY
 # --readme puts the same tables into a results README before its first section, and replaces
 # them there on the next run; a README with one marker only is refused and left as it was.
 printf '# Results\n\nintro\n\n## Earlier runs\n\nkept\n' > "$TMP/README.md"
