@@ -42,14 +42,15 @@ EvaluationSummary summarise(std::vector<EpisodeOutcome> episodes) {
   s.life = over([](const EpisodeOutcome& e) { return e.life_mean(); });
   s.success_life = over([](const EpisodeOutcome& e) { return e.success_life_mean(); });
   s.agents = over([](const EpisodeOutcome& e) { return double(e.agents_appeared); });
+  std::array<long, sim::kOutOfRoadCauses> by_cause{};
   long outs = 0;
   for (const auto& e : s.episodes)
-    for (int k = 0; k < sim::kOutOfRoadCauses; ++k) outs += e.out_by_cause[k];
-  for (int k = 0; k < sim::kOutOfRoadCauses && outs > 0; ++k) {
-    long n = 0;
-    for (const auto& e : s.episodes) n += e.out_by_cause[k];
-    s.out_cause_share[k] = double(n) / outs;
-  }
+    for (int k = 0; k < sim::kOutOfRoadCauses; ++k) {
+      by_cause[k] += e.out_by_cause[k];
+      outs += e.out_by_cause[k];
+    }
+  for (int k = 0; k < sim::kOutOfRoadCauses && outs > 0; ++k)
+    s.out_cause_share[k] = double(by_cause[k]) / outs;
   return s;
 }
 

@@ -104,7 +104,6 @@ case "$CMD" in
       fi
     done
     [ "$any" -eq 1 ] || echo "no lanes started from $FREEZE"
-    [ -x "$FREEZE/build/learner/copo_export" ] && export COPO_BUILD_DIR="$FREEZE/build"
     bash "$ROOT/deploy/campaign.sh" --out "$OUT" --collect "$COLLECT" --status | tail -1
     ;;
   stop)

@@ -410,18 +410,22 @@ void Scene::compute_reward_and_termination(AgentState& a) {
   const Vec2 p{a.x, a.y}, last{a.last_x, a.last_y};
   // The scene's own rules first (Tollgate: leaving the toll block before the wait is over).
   const bool broke_rule = rules_->breaks_rule(net, a);
-  Termination t = Termination::kNone;
-  bool off_road = false;
   const bool at_destination = a.on_route && a.route_pos + 1 == static_cast<int>(route.size());
   const Road& here = net.road(std::max(a.road, 0));
   const double success_s =
       here.success_s >= 0 ? here.success_s : here.lanes[std::max(a.lane, 0)].length() - 5.0;
-  if (at_destination && a.coord.s >= success_s) {
+  const bool success = at_destination && a.coord.s >= success_s;
+  // Success first; then off every lane, a continuous line, or the scene's rule.
+  a.out_cause = success      ? OutOfRoadCause::kNone
+                : a.road < 0 ? OutOfRoadCause::kOffLanes
+                             : continuous_line_touched(a);
+  const bool off_road = a.out_cause != OutOfRoadCause::kNone;
+  if (!success && !off_road && broke_rule) a.out_cause = OutOfRoadCause::kSceneRule;
+  Termination t = Termination::kNone;
+  if (success) {
     t = Termination::kSuccess;
-  } else if (a.out_cause = a.road < 0 ? OutOfRoadCause::kOffLanes : continuous_line_touched(a);
-             (off_road = a.out_cause != OutOfRoadCause::kNone) || broke_rule) {
+  } else if (a.out_cause != OutOfRoadCause::kNone) {
     t = Termination::kOutOfRoad;
-    if (!off_road) a.out_cause = OutOfRoadCause::kSceneRule;
   } else if (a.crashed) {
     t = Termination::kCrash;
   } else if (a.age >= config_.max_agent_steps) {
