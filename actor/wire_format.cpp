@@ -86,10 +86,34 @@ Batch from_fragment(const wire::TrajectoryFragment& f) {
   const int d = static_cast<int>(f.obs_dim()), cd = static_cast<int>(f.critic_dim());
   if (d <= 0 || d > 4096) throw WireError(where + "obs_dim " + std::to_string(d) + " out of range");
   if (cd < 0 || cd > 65536) throw WireError(where + "critic_dim out of range");
+  // Every segment is checked before anything is allocated, so what the batch allocates is
+  // bounded by the values the sample actually carries, never by the lengths and dimensions it
+  // claims (a short hostile sample could otherwise ask for gigabytes).
   long total = 0;
+  int k = 0;
   for (const auto& s : f.segments()) {
+    const std::string seg = where + "segment " + std::to_string(k++) + ": ";
     if (s.length() == 0 || s.length() > 100000)
-      throw WireError(where + "segment length " + std::to_string(s.length()) + " out of range");
+      throw WireError(seg + "length " + std::to_string(s.length()) + " out of range");
+    const size_t len = s.length();
+    auto expect = [&](const std::vector<float>& v, size_t size, const char* name) {
+      if (v.size() != size)
+        throw WireError(seg + name + " has " + std::to_string(v.size()) + " values, expected " +
+                        std::to_string(size));
+      check_finite(v, seg + name);
+    };
+    expect(s.observations(), len * d, "observations");
+    expect(s.actions(), len * 2, "actions");
+    expect(s.behaviour_logp(), len, "behaviour_logp");
+    expect(s.reward_individual(), len, "reward_individual");
+    expect(s.reward_neighbourhood(), len, "reward_neighbourhood");
+    expect(s.reward_global(), len, "reward_global");
+    expect(s.critic_inputs(), cd > 0 ? len * cd : 0, "critic_inputs");
+    if (!std::isfinite(s.lcf()) || std::abs(s.lcf()) > 1.0f)
+      throw WireError(seg + "lcf outside [-1, 1]");
+    expect(s.bootstrap_observation(), s.terminated() ? 0 : d, "bootstrap_observation");
+    expect(s.bootstrap_critic_input(), (!s.terminated() && cd > 0) ? cd : 0,
+           "bootstrap_critic_input");
     total += s.length();
   }
   if (total > 10000000)
@@ -106,28 +130,9 @@ Batch from_fragment(const wire::TrajectoryFragment& f) {
   b.lcf.resize(n);
   if (cd > 0) b.critic_obs.resize(cd, n);
   std::vector<float> boot, boot_critic;
-  int at = 0, k = 0;
+  int at = 0;
   for (const auto& s : f.segments()) {
-    const std::string seg = where + "segment " + std::to_string(k++) + ": ";
     const int len = static_cast<int>(s.length());
-    auto expect = [&](const std::vector<float>& v, size_t size, const char* name) {
-      if (v.size() != size)
-        throw WireError(seg + name + " has " + std::to_string(v.size()) + " values, expected " +
-                        std::to_string(size));
-      check_finite(v, seg + name);
-    };
-    expect(s.observations(), size_t(len) * d, "observations");
-    expect(s.actions(), size_t(len) * 2, "actions");
-    expect(s.behaviour_logp(), len, "behaviour_logp");
-    expect(s.reward_individual(), len, "reward_individual");
-    expect(s.reward_neighbourhood(), len, "reward_neighbourhood");
-    expect(s.reward_global(), len, "reward_global");
-    expect(s.critic_inputs(), cd > 0 ? size_t(len) * cd : 0, "critic_inputs");
-    if (!std::isfinite(s.lcf()) || std::abs(s.lcf()) > 1.0f)
-      throw WireError(seg + "lcf outside [-1, 1]");
-    expect(s.bootstrap_observation(), s.terminated() ? 0 : d, "bootstrap_observation");
-    expect(s.bootstrap_critic_input(), (!s.terminated() && cd > 0) ? cd : 0,
-           "bootstrap_critic_input");
     std::copy(s.observations().begin(), s.observations().end(), b.obs.data() + size_t(at) * d);
     std::copy(s.actions().begin(), s.actions().end(), b.actions.data() + size_t(at) * 2);
     if (cd > 0)

@@ -45,7 +45,9 @@ void BatchAssembler::take(Batch& out, double* mean_lag) {
   std::vector<const Batch*> batches;
   for (const Part& p : parts_) {
     batches.push_back(&p.batch);
-    if (ActorAccount* a = account(p.actor)) ++a->trained;
+    if (ActorAccount* a = account(p.actor); a && ++a->trained == 1)
+      // Once per actor: what tests and operators wait for to know an actor's data is in.
+      spdlog::info("actor {}: first fragment trained on", p.actor);
   }
   concat_batches(batches, out);
   trained_ += static_cast<long>(parts_.size());

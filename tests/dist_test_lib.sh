@@ -56,12 +56,21 @@ actors_up() {
   for k in "$@"; do grep -q "actor $k up" "$log" || return 1; done
 }
 
-# train_with_all LOG CSV ROWS K...: waits until the learner has heard every actor K..., then for
-# ROWS more iterations, so that every actor has had fragments trained on.
+# actors_trained LOG K...: the learner's log reports a fragment of each actor K... trained on.
+actors_trained() {
+  local log="$1"
+  shift
+  for k in "$@"; do grep -q "actor $k: first fragment trained on" "$log" || return 1; done
+}
+
+# train_with_all LOG CSV ROWS K...: waits until the learner has trained on a fragment of every
+# actor K..., then for ROWS more iterations. (Waiting for the actors' heartbeats was not enough:
+# an actor is up before it has its first policy, and a batch could fill without it.)
 train_with_all() {
   local log="$1" csv="$2" rows="$3"
   shift 3
   wait_for 120 "actors $* up at the learner" actors_up "$log" "$@" || return 1
+  wait_for 120 "a fragment of each of actors $* trained on" actors_trained "$log" "$@" || return 1
   local base=0
   [ -f "$csv" ] && base=$(($(wc -l < "$csv") - 1))
   wait_for 120 "$rows iterations after all actors were up" rows_at_least "$csv" $((base + rows))

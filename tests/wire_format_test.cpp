@@ -110,10 +110,25 @@ TEST(WireFormat, MalformedFragmentsAreRefusedWithTheField) {
   expect_refused(f, "metrics.agents_ended");
   f = good;
   f.segments()[0].length(0);
-  expect_refused(f, "segment length");
+  expect_refused(f, "segment 0: length");
   for (auto& s : f.segments()) s.terminated(!s.terminated());
   f.segments()[0].length(good.segments()[0].length());
   expect_refused(f, "bootstrap");
+  // Claimed sizes far beyond the values carried: refused by the size checks, before the batch
+  // allocates what the claims would need (here 16 x 100,000 x 65,536 floats, 420 GB, which
+  // surfaced as std::bad_alloc or an out-of-memory kill when the checks came after it).
+  f = good;
+  f.critic_dim(65536);
+  for (auto& s : f.segments()) s.length(100000);
+  while (f.segments().size() < 16) f.segments().push_back(f.segments()[0]);
+  expect_refused(f, "observations has");
+  auto& s0 = f.segments()[0];
+  s0.observations().resize(size_t(100000) * f.obs_dim());
+  s0.actions().resize(200000);
+  for (auto* v : {&s0.behaviour_logp(), &s0.reward_individual(), &s0.reward_neighbourhood(),
+                  &s0.reward_global()})
+    v->resize(100000);
+  expect_refused(f, "critic_inputs has");
 }
 
 TEST(WireFormat, PolicyUpdateRoundTrip) {
