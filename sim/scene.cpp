@@ -547,8 +547,8 @@ void Scene::finish_result() {
     st.reward = a.spawned_now ? 0.0f : a.reward;
     st.done = a.termination != Termination::kNone;
     st.spawned = a.spawned_now;
-    st.info = {a.termination, a.x,        a.y,   a.heading, a.speed_kmh,
-               a.out_cause,   a.progress, a.age, a.on_route};
+    st.info = {a.termination, a.x,   a.y,        a.heading, a.speed_kmh,           a.out_cause,
+               a.progress,    a.age, a.on_route, a.road,    a.current_route_road()};
   }
   result_.episode_step = episode_step_;
   const int h = config_.horizon;

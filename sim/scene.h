@@ -25,7 +25,9 @@ struct AgentInfo {
   OutOfRoadCause out_cause = OutOfRoadCause::kNone;  // with kOutOfRoad
   double route_progress = 0;                         // [0, 1] along the route
   int age = 0;
-  bool on_route = true;
+  bool on_route = true;  // on a lane of the route's current road (else another road's lane)
+  int road = -1;         // the road the vehicle is located on, -1 off every lane
+  int route_road = -1;   // the route's current road
 };
 
 struct AgentStep {

@@ -46,6 +46,9 @@ py::dict result_dict(const sim::StepResult& r) {
   auto spawned = array<bool>({n});
   auto term = array<int8_t>({n});
   auto pose = array<double>({n, 5});  // x, y, heading, speed km/h, route progress
+  auto on_route = array<bool>({n});
+  auto road = array<int32_t>({n});        // the road located on (Scene.road_names), -1 off lanes
+  auto route_road = array<int32_t>({n});  // the route's current road
   for (size_t i = 0; i < n; ++i) {
     const sim::AgentStep& a = r.agents[i];
     ids.mutable_at(i) = a.id;
@@ -57,6 +60,9 @@ py::dict result_dict(const sim::StepResult& r) {
     const double p[5] = {a.info.x, a.info.y, a.info.heading, a.info.speed_kmh,
                          a.info.route_progress};
     for (int k = 0; k < 5; ++k) pose.mutable_at(i, k) = p[k];
+    on_route.mutable_at(i) = a.info.on_route;
+    road.mutable_at(i) = a.info.road;
+    route_road.mutable_at(i) = a.info.route_road;
   }
   py::dict out;
   out["ids"] = ids;
@@ -66,6 +72,9 @@ py::dict result_dict(const sim::StepResult& r) {
   out["spawned"] = spawned;
   out["termination"] = term;
   out["pose"] = pose;
+  out["on_route"] = on_route;
+  out["road"] = road;
+  out["route_road"] = route_road;
   out["episode_step"] = r.episode_step;
   out["episode_done"] = r.episode_done;
   return out;
@@ -248,6 +257,13 @@ PYBIND11_MODULE(_core, m) {
                              [](const PyScene& s) { return s.scene().config().num_agents; })
       .def_property_readonly("horizon", [](const PyScene& s) { return s.scene().config().horizon; })
       .def_property_readonly("name", [](const PyScene& s) { return s.scene().config().scene; })
+      .def_property_readonly("road_names",
+                             [](const PyScene& s) {
+                               std::vector<std::string> names;
+                               for (const sim::Road& r : s.scene().network().roads())
+                                 names.push_back(r.name);
+                               return names;
+                             })
       .def_property_readonly("upstream_slots",
                              [](const PyScene& s) {
                                int n = 0;

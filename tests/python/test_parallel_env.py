@@ -32,6 +32,8 @@ def test_parallel_api(scene):
     assert set(env.agents) <= set(env.possible_agents)
     rng = np.random.default_rng(1)
     live, finished, ended_kinds = set(env.agents), set(), set()
+    road_names = env.core.road_names
+    assert len(road_names) > 0 and all(road_names)
     for _ in range(400):
         if not env.agents:
             break
@@ -62,6 +64,13 @@ def test_parallel_api(scene):
                 live.discard(a)
                 ended_kinds.add(info[a]["termination"])
         assert set(env.agents) == live
+        # Localisation: the road located on and the route's current road, by index into
+        # road_names; on the route means on that road.
+        for a in env.agents:
+            i = info[a]
+            assert 0 <= i["route_road"] < len(road_names)
+            assert -1 <= i["road"] < len(road_names)
+            assert not i["on_route"] or i["road"] == i["route_road"], i
     assert finished, "nobody ended in 400 random steps"
     assert ended_kinds <= {"success", "crash", "out_of_road", "max_step"}
     env.close()

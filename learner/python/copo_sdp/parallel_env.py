@@ -127,7 +127,9 @@ class ParallelEnv:
             infos[a] = {"termination": TERMINATIONS[t], "spawned": bool(r["spawned"][k]),
                         "neighbourhood_reward": float(neighbourhood[k]),
                         "global_reward": float(global_[k]), "position": (x, y),
-                        "heading": heading, "speed_kmh": speed, "route_progress": progress}
+                        "heading": heading, "speed_kmh": speed, "route_progress": progress,
+                        "on_route": bool(r["on_route"][k]), "road": int(r["road"][k]),
+                        "route_road": int(r["route_road"][k])}
             if not done:
                 alive.append(a)
         self.agents = alive
