@@ -33,6 +33,9 @@ PUBLISHED = {
     "copo": [(.779, 19.7), (.814, 22.1), (.335, 88.6), (.567, 36.7), (.215, 41.1)],
 }
 PROTOCOLS = ["final", "last3", "authors"]
+# CoPO against the IPO trained with the same preset and scene rules.
+PAIRS = [("copo", "ipo", "paper"), ("copo_authors_code", "ipo_authors_code", "authors-code"),
+         ("copo_metadrive_rules", "ipo_metadrive_rules", "paper, MetaDrive's Tollgate rules")]
 
 
 def read_csv(path):
@@ -153,10 +156,10 @@ def render(root):
     emit("\n## CoPO against IPO (Welch t over seeds, per protocol)\n")
     emit("The difference of the means, its Welch t, and a 95 % percentile bootstrap interval "
          "(10,000 resamples of the seeds of each algorithm).\n")
-    emit("| scene | seeds CoPO / IPO | final | last 3 | authors' selection |")
-    emit("|---|---|---|---|---|")
-    for scene in SCENES:
-        c, i = groups.get((scene, "copo"), []), groups.get((scene, "ipo"), [])
+    emit("| scene | preset | seeds CoPO / IPO | final | last 3 | authors' selection |")
+    emit("|---|---|---|---|---|---|")
+    for scene, (copo, ipo, preset) in ((s, pair) for s in SCENES for pair in PAIRS):
+        c, i = groups.get((scene, copo), []), groups.get((scene, ipo), [])
         if not c or not i:
             continue
         ts = []
@@ -166,7 +169,7 @@ def render(root):
             lo, hi = bootstrap_ci(a, b)
             ts.append(f"{statistics.fmean(a) - statistics.fmean(b):+.3f} (t {t:.2f}; "
                       f"{lo:+.3f} to {hi:+.3f})" if not math.isnan(t) else "-")
-        emit(f"| {scene} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
+        emit(f"| {scene} | {preset} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
     emit("\n## Table 3: test success with rule-based vehicles (final policy, mean over seeds)\n")
     emit("| scene | algorithm | seeds | 0 % | 25 % | 50 % | 75 % |")
     emit("|---|---|---|---|---|---|---|")

@@ -150,6 +150,8 @@ python3 "$ROOT/deploy/campaign_table.py" "$TMP/collected" > "$TMP/tables.md" || 
 for a in copo ipo; do
   grep -q "^| parking_lot | $a | 1 | " "$TMP/tables.md" || fail "no Table 2 row for $a: $(cat "$TMP/tables.md")"
 done
+grep -q "^| parking_lot | paper | 1 / 1 | - | - | - |$" "$TMP/tables.md" \
+  || fail "no CoPO-IPO row (one seed each: no t): $(cat "$TMP/tables.md")"
 sed -n '/^## Driving style/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot | ipo | 1 | [0-9.]* ± 0.000 | " \
   || fail "no driving-style row: $(cat "$TMP/tables.md")"
 # The bootstrap interval of CoPO - IPO: inside the range of resampled means, around the
