@@ -6,7 +6,8 @@
 #          [--collect docs/results/campaign] [--freeze DIR] [--refreeze]
 #   start      freeze (once: DIR is kept across starts unless --refreeze) and start N lanes
 #              (default: one per core), each with nice 19; a lane already running is kept
-#   status     the lanes (pid, state, what each trains) and the plan's tally (campaign.sh --status)
+#   status     the lanes (pid, state, what each trains, how far, its rate and time left) and the
+#              plan's tally (campaign.sh --status)
 #   stop       SIGTERM to each lane's scripts, then to its copo_train, which ends its step, writes
 #              its checkpoint and exits: the next start resumes every run where it stopped; waits
 #              up to 60 s
@@ -16,7 +17,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 CMD="${1:-}"
 [ $# -gt 0 ] && shift
-case "$CMD" in -h|--help) sed -n '2,13p' "$0"; exit 0 ;; esac
+case "$CMD" in -h|--help) sed -n '2,14p' "$0"; exit 0 ;; esac
 OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" FREEZE="" LANES="$(nproc)" REFREEZE=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -25,7 +26,7 @@ while [ $# -gt 0 ]; do
     --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
     --freeze) FREEZE="${2:?--freeze needs a directory}"; shift 2 ;;
     --refreeze) REFREEZE=1; shift ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "campaign_lanes.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -97,8 +98,20 @@ case "$CMD" in
       [ -f "$f" ] || continue
       any=1 k="$(basename "$f" .pid)"
       if alive "$f"; then
-        run="$(pgrep -g "$(cat "$f")" -a copo_train 2> /dev/null | grep -o -- '--run-dir [^ ]*' | head -1 | cut -d' ' -f2 || true)"
-        echo "$k: running (pid $(cat "$f"))${run:+, training $(basename "$run")}"
+        cmd="$(pgrep -g "$(cat "$f")" -a copo_train 2> /dev/null | head -1 || true)"
+        run="$(grep -o -- '--run-dir [^ ]*' <<< "$cmd" | cut -d' ' -f2 || true)"
+        steps="$(grep -o -- '--steps [0-9]*' <<< "$cmd" | cut -d' ' -f2 || true)"
+        # How far the run is, at the mean rate of its last 10 iterations.
+        progress=""
+        if [ -n "$run" ] && [ -n "$steps" ] && [ -f "$run/progress.csv" ]; then
+          progress="$(awk -F, -v total="$steps" 'NR == 1 { for (i = 1; i <= NF; i++) {
+                if ($i == "env_steps") e = i; if ($i == "env_steps_per_s") r = i }; next }
+              e && r { env = $e; rate[NR % 10] = $r; n++ }
+              END { if (!n) exit; s = 0; m = 0; for (k in rate) { s += rate[k]; m++ }; s /= m
+                printf ", %d of %d env steps, %.0f env steps/s", env, total, s
+                if (s > 0) printf ", about %.0f min left", (total - env) / s / 60 }' "$run/progress.csv")"
+        fi
+        echo "$k: running (pid $(cat "$f"))${run:+, training $(basename "$run")}$progress"
       else
         echo "$k: not running"
       fi

@@ -30,7 +30,7 @@ for _ in $(seq 1 240); do
 done
 [ "$(wc -l < "$run/progress.csv" 2> /dev/null || echo 0)" -ge 2 ] || fail "the lane wrote no training iteration in 240 s"
 "${LANES[@]}" status "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "status: $(cat "$TMP/log")"
-grep -q "^lane1: running (pid [0-9]*), training intersection_copo_s5$" "$TMP/log" || fail "status: $(cat "$TMP/log")"
+grep -Eq "^lane1: running \(pid [0-9]+\), training intersection_copo_s5, [0-9]+ of 1000000 env steps, [0-9]+ env steps/s, about [0-9]+ min left$" "$TMP/log" || fail "status: $(cat "$TMP/log")"
 grep -q "^0 of [0-9]* runs collected" "$TMP/log" || fail "status tally: $(cat "$TMP/log")"
 "${LANES[@]}" start "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "second start: $(cat "$TMP/log")"
 grep -q "lane 1: already running" "$TMP/log" || fail "second start: $(cat "$TMP/log")"
