@@ -5,20 +5,30 @@
 # lane continues its run from the last checkpoint, and a run collected into the campaign
 # directory (on any machine) is never trained again.
 # Usage: deploy/campaign.sh [--out runs/campaign] [--collect docs/results/campaign] [--status]
+#          [--until WHEN]
 #   --status   list every run of the plan and its state (collected, finished, being trained,
 #              env steps so far, not started); trains nothing
+#   --until    start (or resume) no run that is not expected to end, collected, by WHEN (what
+#              date -d reads: "05:30", "2026-12-18 05:30 UTC", "+150 min"), so that a session's
+#              end, whose machine takes the run directory with it, cuts no run off; the
+#              expectation is deploy/campaign_estimate.py's (the collected runs' median); a lane
+#              passes by the runs that do not fit and ends when none does
 # Set COPO_BUILD_DIR to train with a frozen build while the tree is being rebuilt, and run the
 # lane at a low priority beside other work: nice -n 19 deploy/campaign.sh
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/deploy/csv.sh"
-OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" STATUS=0
+OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" STATUS=0 UNTIL=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
     --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
     --status) STATUS=1; shift ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    --until)
+      UNTIL="$(date -d "${2:?--until needs a time}" +%s 2> /dev/null)" \
+        || { echo "campaign.sh: --until '$2' is not a time date -d reads" >&2; exit 2; }
+      shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "campaign.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -82,9 +92,30 @@ if [ "$STATUS" -eq 1 ]; then
   exit 0
 fi
 
+# Whether the run is expected to end before --until (yes without --until or an estimate).
+fits() {
+  local name="$1" dir="$2" done=0 est basis
+  [ -n "$UNTIL" ] || return 0
+  [ -f "$COLLECT/$name/protocols.csv" ] || [ -f "$dir/done" ] && return 0  # sweep.sh passes it by
+  [ -f "$dir/progress.csv" ] && done="$(csv_last "$dir/progress.csv" env_steps 2> /dev/null || echo 0)"
+  read -r est basis < <(python3 "$ROOT/deploy/campaign_estimate.py" --collect "$COLLECT" \
+    --done "${done:-0}" --steps "$STEPS" "$name")
+  [[ "$est" =~ ^[0-9]+$ ]] || return 0  # "unknown": nothing collected to go by
+  if [ $(($(date +%s) + est)) -gt "$UNTIL" ]; then
+    echo "campaign: $name would take about $((est / 60)) min ($basis) and end after $(date -d "@$UNTIL" +%H:%M): left for later" >&2
+    return 1
+  fi
+}
+
 while read -r scene algo seed; do
+  name="${scene}_${algo}_s${seed}"
+  fits "$name" "$OUT/$name" || continue
   # A run that another lane holds is passed by (sweep.sh); this lane takes the next.
   bash "$ROOT/deploy/sweep.sh" --scenes "$scene" --algos "$algo" --seeds "$seed" --steps "$STEPS" \
     --snapshot-every "$SNAPSHOT" --out "$OUT" --collect "$COLLECT" < /dev/null || exit $?
 done < <(runs)
-echo "campaign: every run of the plan is finished or held by another lane" >&2
+if [ -n "$UNTIL" ]; then
+  echo "campaign: every run of the plan is finished, held by another lane or would end after $(date -d "@$UNTIL" +%H:%M)" >&2
+else
+  echo "campaign: every run of the plan is finished or held by another lane" >&2
+fi

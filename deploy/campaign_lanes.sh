@@ -3,9 +3,10 @@
 # frozen copy of the binaries and of deploy/, so that rebuilding or editing the tree does not
 # touch a run in flight. The lanes share the plan (sweep.sh locks each run) and outlive the shell.
 # Usage: deploy/campaign_lanes.sh start|status|stop [--lanes N] [--out runs/campaign]
-#          [--collect docs/results/campaign] [--freeze DIR] [--refreeze]
+#          [--collect docs/results/campaign] [--freeze DIR] [--refreeze] [--until WHEN]
 #   start      freeze (once: DIR is kept across starts unless --refreeze) and start N lanes
-#              (default: one per core), each with nice 19; a lane already running is kept
+#              (default: one per core), each with nice 19; a lane already running is kept;
+#              --until WHEN: the lanes start no run expected to end after WHEN (campaign.sh)
 #   status     the lanes (pid, state, what each trains, how far, its rate and time left) and the
 #              plan's tally (campaign.sh --status)
 #   stop       SIGTERM to each lane's scripts, then to its copo_train, which ends its step, writes
@@ -17,8 +18,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 CMD="${1:-}"
 [ $# -gt 0 ] && shift
-case "$CMD" in -h|--help) sed -n '2,14p' "$0"; exit 0 ;; esac
-OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" FREEZE="" LANES="$(nproc)" REFREEZE=0
+case "$CMD" in -h|--help) sed -n '2,15p' "$0"; exit 0 ;; esac
+OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" FREEZE="" LANES="$(nproc)" REFREEZE=0 UNTIL=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --lanes) LANES="${2:?--lanes needs a number}"; shift 2 ;;
@@ -26,7 +27,12 @@ while [ $# -gt 0 ]; do
     --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
     --freeze) FREEZE="${2:?--freeze needs a directory}"; shift 2 ;;
     --refreeze) REFREEZE=1; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --until)
+      # Read once, here: a lane started later in the session keeps the same end.
+      UNTIL="$(date -d "${2:?--until needs a time}" +%s 2> /dev/null)" \
+        || { echo "campaign_lanes.sh: --until '$2' is not a time date -d reads" >&2; exit 2; }
+      shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "campaign_lanes.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -78,7 +84,7 @@ case "$CMD" in
       fi
       # setsid: a process group of its own (stop signals it whole) that outlives this shell.
       COPO_BUILD_DIR="$FREEZE/build" setsid nohup nice -n 19 bash "$FREEZE/root/deploy/campaign.sh" \
-        --out "$OUT" --collect "$COLLECT" >> "$FREEZE/lane$k.log" 2>&1 < /dev/null &
+        --out "$OUT" --collect "$COLLECT" ${UNTIL:+--until "@$UNTIL"} >> "$FREEZE/lane$k.log" 2>&1 < /dev/null &
       pid=$!
       echo "$pid" > "$FREEZE/lane$k.pid"
       # The lane's share of the CPU against other sessions (Linux autogroups): only once it leads
@@ -88,7 +94,7 @@ case "$CMD" in
         sleep 0.1
       done
       [ "$(ps -o sid= -p "$pid" 2> /dev/null | tr -d ' ')" = "$pid" ] && echo 19 > "/proc/$pid/autogroup" 2> /dev/null || true
-      echo "lane $k: started (pid $pid, log $FREEZE/lane$k.log)"
+      echo "lane $k: started (pid $pid, log $FREEZE/lane$k.log)${UNTIL:+, no run past $(date -d "@$UNTIL" +%H:%M)}"
       sleep 2  # the lanes take the plan's runs one after the other
     done
     ;;

@@ -4,7 +4,8 @@
 # (policy.bin, about 0.4 MB; the 7 MB checkpoint.bin stays in the run directory for resuming),
 # its test evaluations under the three protocols (protocols.csv: final, last3, authors; made
 # here while the snapshots exist), its evaluation with 0/25/50/75 % rule-based vehicles
-# (evaluation.csv) and the machine it ran on (hardware.txt). Collecting again replaces them.
+# (evaluation.csv), the machine it ran on and how long collecting took (hardware.txt).
+# Collecting again replaces them.
 # Usage: deploy/collect_run.sh RUN_DIR DEST [--episodes N]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,6 +27,7 @@ name="$(basename "$RUN")" out="$DEST/$(basename "$RUN")"
 # The label: the name without its scene and seed ("copo", "copo_authors_code").
 label="${name%_s[0-9]*}"
 for scene in $("$BUILD/learner/copo_export" --list-scenes); do label="${label#${scene}_}"; done
+started="$(date +%s)"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 "$BUILD/learner/copo_export" --run-dir "$RUN" > /dev/null
@@ -41,6 +43,7 @@ export OMP_NUM_THREADS=1
   echo "env_steps: $(csv_last "$RUN/progress.csv" env_steps)"
   echo "env_steps_per_s_last_segment: $(csv_last "$RUN/progress.csv" env_steps_per_s)"
   echo "collected: $(date -u +%FT%TZ)"
+  echo "collect_seconds: $(($(date +%s) - started))"  # the evaluations (campaign_estimate.py)
 } > "$tmp/hardware.txt"
 # Staged beside DEST/RUN and renamed into place: a lane stopped while collecting leaves either
 # the old collection or the new one, never a part (campaign.sh counts a run with protocols.csv

@@ -14,6 +14,8 @@ fail() { echo "FAIL: $*"; [ -f "$TMP/frozen/lane1.log" ] && tail -20 "$TMP/froze
 
 "${LANES[@]}" start --lanes 0 "${OPTS[@]:2}" > "$TMP/log" 2>&1 && fail "--lanes 0 was accepted"
 grep -q "not a positive number" "$TMP/log" || fail "--lanes 0: no reason: $(cat "$TMP/log")"
+"${LANES[@]}" start --until "someday" "${OPTS[@]}" > "$TMP/log" 2>&1 && fail "a bad --until was accepted"
+grep -q "until 'someday' is not a time" "$TMP/log" || fail "bad --until: no reason: $(cat "$TMP/log")"
 own_group="$(cat /proc/self/autogroup 2> /dev/null || true)"
 "${LANES[@]}" start "${OPTS[@]}" > "$TMP/log" 2>&1 || fail "start: $(cat "$TMP/log")"
 grep -q "lane 1: started" "$TMP/log" || fail "start: $(cat "$TMP/log")"

@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""How long a run of the campaign is expected to take, from the runs already collected: the
+median wall-clock of the collected runs of its configuration (SCENE_ALGO), or with none, of its
+algorithm on any scene, or with none, of every collected run; plus their collection time (the
+evaluations of deploy/collect_run.sh), scaled by the share of env steps still to train.
+deploy/campaign.sh --until uses it so that no lane starts a run that cannot end before the
+session does: a run cut off with its machine is lost, as the run directory does not outlive it.
+
+    python3 deploy/campaign_estimate.py --collect docs/results/campaign [--done N] [--steps N] NAME
+
+prints "SECONDS BASIS" (e.g. "3420 median of 2 intersection_copo_authors_code runs"), or
+"unknown no collected run" with nothing to go by. Standard library only.
+"""
+import argparse
+import csv
+import pathlib
+import re
+import statistics
+import sys
+
+# Collections of runs from before hardware.txt recorded their time: 13 evaluations of 20
+# episodes (three protocols, four rule-based fractions), measured at about 10 minutes.
+DEFAULT_COLLECT_S = 600.0
+
+
+def wall_seconds(progress):
+    """The run's wall-clock: elapsed_s starts again at each resume, so the segments' ends add."""
+    with open(progress, newline="") as f:
+        elapsed = [float(r["elapsed_s"]) for r in csv.DictReader(f)]
+    if not elapsed:
+        return None
+    return sum(a for a, b in zip(elapsed, elapsed[1:]) if b < a) + elapsed[-1]
+
+
+def collect_seconds(hardware):
+    if hardware.exists():
+        for line in hardware.read_text().splitlines():
+            if line.startswith("collect_seconds:"):
+                try:
+                    return float(line.split(":", 1)[1])
+                except ValueError:
+                    break
+    return DEFAULT_COLLECT_S
+
+
+def collected(root):
+    """(config, algorithm label, seconds) of every collected run under root."""
+    out = []
+    for d in sorted(pathlib.Path(root).glob("*_s[0-9]*")):
+        m = re.match(r"(.+)_s\d+$", d.name)
+        if not m or not (d / "protocols.csv").exists() or not (d / "progress.csv").exists():
+            continue
+        try:
+            wall = wall_seconds(d / "progress.csv")
+        except (KeyError, ValueError, OSError):
+            continue
+        if wall is not None:
+            out.append((m.group(1), wall + collect_seconds(d / "hardware.txt")))
+    return out
+
+
+def estimate(name, root, done, steps):
+    m = re.match(r"(.+)_s\d+$", name)
+    if not m:
+        raise ValueError(f"run name '{name}' is not SCENE_ALGO_sSEED")
+    config = m.group(1)
+    runs = collected(root)
+    scenes = ("roundabout", "intersection", "tollgate", "bottleneck", "parking_lot")
+
+    def algo_of(c):
+        scene = next((s for s in scenes if c.startswith(s + "_")), None)
+        return c[len(scene) + 1:] if scene else c
+
+    def base(c):  # ipo_authors_code: ipo
+        return algo_of(c).split("_")[0]
+
+    for basis, pick in ((f"{config} runs", lambda c: c == config),
+                        (f"{algo_of(config)} runs on any scene", lambda c: algo_of(c) == algo_of(config)),
+                        (f"{base(config)} runs of any preset", lambda c: base(c) == base(config)),
+                        ("all collected runs", lambda c: True)):
+        times = [s for c, s in runs if pick(c)]
+        if times:
+            left = max(0.0, 1.0 - done / steps) if steps > 0 else 1.0
+            return statistics.median(times) * left, f"median of {len(times)} {basis}"
+    return None, "no collected run"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("name", help="the run, SCENE_ALGO_sSEED")
+    p.add_argument("--collect", required=True, help="the campaign's collected runs")
+    p.add_argument("--done", type=int, default=0, help="env steps the run has already")
+    p.add_argument("--steps", type=int, default=1000000, help="the run's budget of env steps")
+    a = p.parse_args()
+    try:
+        seconds, basis = estimate(a.name, a.collect, a.done, a.steps)
+    except ValueError as e:
+        print(f"campaign_estimate.py: {e}", file=sys.stderr)
+        return 2
+    print(f"{'unknown' if seconds is None else round(seconds)} {basis}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
