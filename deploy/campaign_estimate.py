@@ -3,16 +3,22 @@
 median wall-clock of the collected runs of its configuration (SCENE_ALGO), or with none, of its
 algorithm on any scene, or with none, of every collected run; plus their collection time (the
 evaluations of deploy/collect_run.sh), scaled by the share of env steps still to train.
-deploy/campaign.sh --until uses it so that no lane starts a run that cannot end before the
+Machines and their load differ from session to session, so the runs collected before the last
+--recent-hours (default 6) are rescaled to this machine's pace: the median, over the recent
+runs, of their time against the median of the earlier runs of their configuration (1 without
+such pairs). deploy/campaign.sh --until uses it so that no lane starts a run that cannot end before the
 session does: a run cut off with its machine is lost, as the run directory does not outlive it.
 
-    python3 deploy/campaign_estimate.py --collect docs/results/campaign [--done N] [--steps N] NAME
+    python3 deploy/campaign_estimate.py --collect docs/results/campaign [--done N] [--steps N]
+        [--recent-hours H] NAME
 
-prints "SECONDS BASIS" (e.g. "3420 median of 2 intersection_copo_authors_code runs"), or
+prints "SECONDS BASIS" (e.g. "2510 median of 4 intersection_copo_authors_code runs, the earlier
+at 0.41 of their time"), or
 "unknown no collected run" with nothing to go by. Standard library only.
 """
 import argparse
 import csv
+import datetime
 import pathlib
 import re
 import statistics
@@ -32,19 +38,32 @@ def wall_seconds(progress):
     return sum(a for a, b in zip(elapsed, elapsed[1:]) if b < a) + elapsed[-1]
 
 
-def collect_seconds(hardware):
+def hardware_field(hardware, name):
     if hardware.exists():
         for line in hardware.read_text().splitlines():
-            if line.startswith("collect_seconds:"):
-                try:
-                    return float(line.split(":", 1)[1])
-                except ValueError:
-                    break
-    return DEFAULT_COLLECT_S
+            if line.startswith(name + ":"):
+                return line.split(":", 1)[1].strip()
+    return None
+
+
+def collect_seconds(hardware):
+    try:
+        return float(hardware_field(hardware, "collect_seconds"))
+    except (TypeError, ValueError):
+        return DEFAULT_COLLECT_S
+
+
+def collected_at(hardware):
+    """When the run was collected (seconds since the epoch), or None."""
+    try:
+        when = datetime.datetime.strptime(hardware_field(hardware, "collected"), "%Y-%m-%dT%H:%M:%SZ")
+    except (TypeError, ValueError):
+        return None
+    return when.replace(tzinfo=datetime.timezone.utc).timestamp()
 
 
 def collected(root):
-    """(config, algorithm label, seconds) of every collected run under root."""
+    """(config, seconds, collected at) of every collected run under root."""
     out = []
     for d in sorted(pathlib.Path(root).glob("*_s[0-9]*")):
         m = re.match(r"(.+)_s\d+$", d.name)
@@ -55,16 +74,31 @@ def collected(root):
         except (KeyError, ValueError, OSError):
             continue
         if wall is not None:
-            out.append((m.group(1), wall + collect_seconds(d / "hardware.txt")))
+            hw = d / "hardware.txt"
+            out.append((m.group(1), wall + collect_seconds(hw), collected_at(hw)))
     return out
 
 
-def estimate(name, root, done, steps):
+def pace(runs, recent):
+    """This machine's time against the earlier runs': the median over the recent runs of their
+    time over the median of the earlier runs of their configuration; 1 with no such pair."""
+    ratios = []
+    for run in filter(recent, runs):
+        earlier = [e[1] for e in runs if e[0] == run[0] and not recent(e)]
+        if earlier:
+            ratios.append(run[1] / statistics.median(earlier))
+    return (statistics.median(ratios), len(ratios)) if ratios else (1.0, 0)
+
+
+def estimate(name, root, done, steps, recent_hours=6.0, now=None):
     m = re.match(r"(.+)_s\d+$", name)
     if not m:
         raise ValueError(f"run name '{name}' is not SCENE_ALGO_sSEED")
     config = m.group(1)
     runs = collected(root)
+    now = datetime.datetime.now(datetime.timezone.utc).timestamp() if now is None else now
+    recent = lambda r: r[2] is not None and now - r[2] <= recent_hours * 3600
+    factor, pairs = pace(runs, recent)
     scenes = ("roundabout", "intersection", "tollgate", "bottleneck", "parking_lot")
 
     def algo_of(c):
@@ -78,10 +112,14 @@ def estimate(name, root, done, steps):
                         (f"{algo_of(config)} runs on any scene", lambda c: algo_of(c) == algo_of(config)),
                         (f"{base(config)} runs of any preset", lambda c: base(c) == base(config)),
                         ("all collected runs", lambda c: True)):
-        times = [s for c, s in runs if pick(c)]
-        if times:
+        pool = [r for r in runs if pick(r[0])]
+        if pool:
+            times = [r[1] if recent(r) else r[1] * factor for r in pool]
             left = max(0.0, 1.0 - done / steps) if steps > 0 else 1.0
-            return statistics.median(times) * left, f"median of {len(times)} {basis}"
+            basis = f"median of {len(times)} {basis}"
+            if pairs and any(not recent(r) for r in pool):
+                basis += f", the earlier at {factor:.2f} of their time ({pairs} recent runs)"
+            return statistics.median(times) * left, basis
     return None, "no collected run"
 
 
@@ -91,9 +129,11 @@ def main():
     p.add_argument("--collect", required=True, help="the campaign's collected runs")
     p.add_argument("--done", type=int, default=0, help="env steps the run has already")
     p.add_argument("--steps", type=int, default=1000000, help="the run's budget of env steps")
+    p.add_argument("--recent-hours", type=float, default=6.0,
+                   help="runs collected within this many hours set this machine's pace")
     a = p.parse_args()
     try:
-        seconds, basis = estimate(a.name, a.collect, a.done, a.steps)
+        seconds, basis = estimate(a.name, a.collect, a.done, a.steps, a.recent_hours)
     except ValueError as e:
         print(f"campaign_estimate.py: {e}", file=sys.stderr)
         return 2

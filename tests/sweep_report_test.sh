@@ -209,9 +209,8 @@ grep -q "^parking_lot_ipo_s1 .* collected$" "$TMP/log" || fail "campaign: collec
 grep -q "^parking_lot_copo_s1 .* stopped at 3200 env steps$" "$TMP/log" || fail "campaign: stopped run not seen"
 grep -q "^parking_lot_copo_s2 .* not started$" "$TMP/log" || fail "campaign: unstarted run not seen"
 grep -q "^3 of [0-9]* runs collected" "$TMP/log" || fail "campaign: count wrong"
-# A run's expected time: the median of its configuration's collected runs (their wall-clock and
-# collection), scaled by the share of steps left; another configuration falls back to its
-# algorithm's, then to every run's.
+# A run's expected time from the runs collected here (tests/campaign_estimate_test.sh has the
+# rules): their wall-clock and collection, scaled by the share of steps left.
 grep -Eq "^collect_seconds: [0-9]+$" "$TMP/collected/parking_lot_ipo_s0/hardware.txt" || fail "no collect_seconds"
 est() { python3 "$ROOT/deploy/campaign_estimate.py" --collect "$TMP/collected" "$@"; }
 read -r whole basis < <(est --steps 3200 parking_lot_copo_s3)
@@ -219,9 +218,6 @@ read -r whole basis < <(est --steps 3200 parking_lot_copo_s3)
 read -r half _ < <(est --steps 3200 --done 1600 parking_lot_copo_s3)
 [ "$whole" -gt 0 ] && [ $((whole / 2 - half)) -ge -1 ] && [ $((whole / 2 - half)) -le 1 ] \
   || fail "estimate of a half-done run: $half of $whole"
-est intersection_ipo_authors_code_s0 | grep -q " median of 2 ipo runs of any preset$" || fail "estimate: no fall-back to the algorithm"
-est tollgate_cl_s0 | grep -q " median of 3 all collected runs$" || fail "estimate: no fall-back to every run"
-python3 "$ROOT/deploy/campaign_estimate.py" --collect "$TMP/nothing" tollgate_cl_s0 | grep -q "^unknown " || fail "estimate without runs"
 # --until: a lane starts no run expected to end after it (here: any, it is past).
 bash "$ROOT/deploy/campaign.sh" --out "$TMP/camp" --collect "$TMP/collected" --until "-1 min" > "$TMP/log" 2>&1 \
   || fail "campaign.sh --until failed: $(tail -3 "$TMP/log")"
