@@ -24,9 +24,9 @@ import re
 import statistics
 import sys
 
-# Collections of runs from before hardware.txt recorded their time: 13 evaluations of 20
-# episodes (three protocols, four rule-based fractions), measured at about 10 minutes.
-DEFAULT_COLLECT_S = 600.0
+# Runs collected before hardware.txt recorded the time: 13 evaluations of 20 episodes (three
+# protocols, four rule-based fractions) took 124 and 125 s for two Intersection runs (AMD EPYC).
+DEFAULT_COLLECT_S = 125.0
 
 
 def wall_seconds(progress):
