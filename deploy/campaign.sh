@@ -40,14 +40,15 @@ STEPS=1000000 SNAPSHOT=16000  # the authors' checkpoint interval: 10 iterations 
 # still has pairs to compare. The authors-code preset (their code's 40 m neighbourhood, KL 0.2,
 # delay_done 25) comes early: the published figures were trained with it, and its IPO is the
 # control for its CoPO (KL 0.2 and delay_done 25 are IPO's too). copo_radius40 is the paper
-# preset with the 40 m radius only: which of the three differences moves CoPO.
+# preset with the 40 m radius only: which of the three differences moves CoPO (next, as the
+# control left IPO where the paper preset has it while CoPO gained 0.08).
 PLAN="
 intersection copo,ipo 5 6 7
 intersection copo_authors_code 0 1 2 3
 intersection ipo_authors_code 0 1 2 3
+intersection copo_radius40 0 1
 roundabout copo,ipo 7 6 5 4 0 1 2 3
 roundabout copo_authors_code 0 1 2 3
-intersection copo_radius40 0 1
 tollgate copo,ipo 0 1 2 3
 bottleneck copo,ipo 0 1 2 3
 parking_lot copo,ipo 0 1 2 3
