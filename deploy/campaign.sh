@@ -46,7 +46,7 @@ PLAN="
 intersection copo,ipo 5 6 7
 intersection copo_authors_code 0 1 2 3
 intersection ipo_authors_code 0 1 2 3
-intersection copo_radius40 0 1
+intersection copo_radius40 0 1 2 3
 roundabout copo,ipo 7 6 5 4 0 1 2 3
 roundabout copo_authors_code 0 1 2 3
 tollgate copo,ipo 0 1 2 3
