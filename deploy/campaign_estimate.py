@@ -17,25 +17,17 @@ at 0.41 of their time"), or
 "unknown no collected run" with nothing to go by. Standard library only.
 """
 import argparse
-import csv
 import datetime
 import pathlib
 import re
 import statistics
 import sys
 
+from campaign_table import read_csv, wall_seconds
+
 # Runs collected before hardware.txt recorded the time: 13 evaluations of 20 episodes (three
 # protocols, four rule-based fractions) took 124 and 125 s for two Intersection runs (AMD EPYC).
 DEFAULT_COLLECT_S = 125.0
-
-
-def wall_seconds(progress):
-    """The run's wall-clock: elapsed_s starts again at each resume, so the segments' ends add."""
-    with open(progress, newline="") as f:
-        elapsed = [float(r["elapsed_s"]) for r in csv.DictReader(f)]
-    if not elapsed:
-        return None
-    return sum(a for a, b in zip(elapsed, elapsed[1:]) if b < a) + elapsed[-1]
 
 
 def hardware_field(hardware, name):
@@ -70,7 +62,7 @@ def collected(root):
         if not m or not (d / "protocols.csv").exists() or not (d / "progress.csv").exists():
             continue
         try:
-            wall = wall_seconds(d / "progress.csv")
+            wall = wall_seconds(read_csv(d / "progress.csv"))
         except (KeyError, ValueError, OSError):
             continue
         if wall is not None:

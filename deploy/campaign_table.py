@@ -43,6 +43,14 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+def wall_seconds(progress_rows):
+    """A run's wall-clock: elapsed_s starts again at each resume, so the segments' ends add."""
+    elapsed = [float(r["elapsed_s"]) for r in progress_rows]
+    if not elapsed:
+        return None
+    return sum(a for a, b in zip(elapsed, elapsed[1:]) if b < a) + elapsed[-1]
+
+
 def run_summary(d):
     m = re.match(r"(.+)_s(\d+)$", d.name)
     scene = next((s for s in SCENES if m and m.group(1).startswith(s + "_")), None)
@@ -60,9 +68,7 @@ def run_summary(d):
     out["env_steps"] = last
     out["lcf_deg"] = float(prog[-1]["lcf_mean_deg"]) if prog[-1].get("lcf_mean_deg") else float("nan")
     out["compute_s"] = sum(float(r["sample_s"]) + float(r["update_s"]) for r in prog)
-    # elapsed_s starts again at each resume: the wall-clock is the sum of the segments' ends.
-    elapsed = [float(r["elapsed_s"]) for r in prog]
-    out["wall_s"] = sum(a for a, b in zip(elapsed, elapsed[1:]) if b < a) + elapsed[-1]
+    out["wall_s"] = wall_seconds(prog)
     evaluation = read_csv(d / "evaluation.csv")
     out["idm"] = {float(r["idm_fraction"]): float(r["success_mean"]) for r in evaluation}
     # Driving style at 0 % rule-based vehicles, where the evaluation has it (newer copo_eval).
