@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Live read-only view of a run: the learner and its actors, from their heartbeats"};
   std::string run_id, log_level = "warn";
   double actor_timeout = 3.0;
+  double wait_s = 3.0;
   bool json = false, once = false;
   copo::dds::DdsFlags dds;
   app.add_option("--run-id", run_id, "the run's id (its DDS partition)")->required();
@@ -31,7 +32,11 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "one JSON line per second instead of the terminal view");
   app.add_flag("--once", once,
                "one snapshot once the learner and the actors it counts alive are heard (at "
-               "most 3 s without a learner, 6 s with), then exit");
+               "most --wait s without a learner, 3 s more with), then exit");
+  app.add_option("--wait", wait_s,
+                 "--once: seconds to wait for the learner's first heartbeat (default 3; "
+                 "discovery takes longer on a loaded machine)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "log level (stderr; default warn)");
   copo::dds::add_dds_flags(app, dds);
   try {
@@ -54,14 +59,16 @@ int main(int argc, char** argv) {
     copo::install_stop_handlers();
     const bool clear_screen = !json && !once && ::isatty(STDOUT_FILENO);
     const auto start = Clock::now();
+    const auto wait = std::chrono::milliseconds(std::lround(wait_s * 1e3));
     auto next = start + 1s;
     while (!copo::stop_requested()) {
       std::this_thread::sleep_for(50ms);
       const auto now = Clock::now();
       // --once: when the run is heard whole, or at the deadline; else once a second.
-      const bool due = once ? monitor.heard_whole_run(now, 1500ms) ||
-                                  now - start >= (monitor.view(now).learner.heard ? 6s : 3s)
-                            : now >= next;
+      const bool due = once
+                           ? monitor.heard_whole_run(now, 1500ms) ||
+                                 now - start >= (monitor.view(now).learner.heard ? wait + 3s : wait)
+                           : now >= next;
       if (!due) continue;
       next += 1s;
       const L::RunView v = monitor.view(now);

@@ -34,6 +34,7 @@ expect_bad "--run-id" --domain "$DOMAIN"
 expect_bad "--actor-timeout" --run-id x --actor-timeout -1
 expect_bad "--transport" --run-id x --transport carrier-pigeon
 expect_bad "--bogus" --run-id x --bogus
+expect_bad "--wait" --run-id x --once --wait 0
 
 # json_check FILE EXPR: EXPR (python, over `d`, the last JSON line of FILE) is true.
 json_check() {
@@ -82,11 +83,12 @@ lines=$(grep -c '^{' "$TMP/monitor.jsonl")
 python3 -c 'import json,sys; [json.loads(l) for l in open(sys.argv[1])]' "$TMP/monitor.jsonl" \
   || fail "a line of copo_monitor --json is not JSON"
 
-# --once: one snapshot, exit 0, within a few seconds.
+# --once: one snapshot, exit 0, within a few seconds. --wait 10: on a loaded machine (ctest -j2
+# beside training runs) discovery alone has taken over 3 s, --once's default wait.
 start=$SECONDS
-timeout 20 "$MONITOR" --run-id "$RUN" --domain "$DOMAIN" --actor-timeout "$TIMEOUT_S" --once \
+timeout 30 "$MONITOR" --run-id "$RUN" --domain "$DOMAIN" --actor-timeout "$TIMEOUT_S" --once --wait 10 \
   > "$TMP/once.txt" 2> "$TMP/once.log" || fail "copo_monitor --once failed"
-[ $((SECONDS - start)) -le 10 ] || fail "--once took $((SECONDS - start)) s"
+[ $((SECONDS - start)) -le 16 ] || fail "--once took $((SECONDS - start)) s"
 echo "== copo_monitor --once"; cat "$TMP/once.txt"
 grep -q "^learner .* alive" "$TMP/once.txt" || fail "--once: no live learner"
 grep -Eq "^ +0 .* alive " "$TMP/once.txt" || fail "--once: actor 0 not alive"
@@ -102,7 +104,7 @@ age=$(json_value "$TMP/monitor.jsonl" 'actors[1]["age_s"]')
 python3 -c "import sys; sys.exit(0 if $age > $TIMEOUT_S else 1)" || fail "actor 1 gone after only $age s of silence"
 echo "actor 1 shown gone ${took} s after kill -9 (last heard ${age} s before)"
 
-timeout 20 "$MONITOR" --run-id "$RUN" --domain "$DOMAIN" --once --json > "$TMP/once.jsonl" \
+timeout 30 "$MONITOR" --run-id "$RUN" --domain "$DOMAIN" --once --wait 10 --json > "$TMP/once.jsonl" \
   2> "$TMP/once_json.log" || fail "copo_monitor --once --json failed"
 [ "$(grep -c . "$TMP/once.jsonl")" = 1 ] || fail "--once --json printed $(grep -c . "$TMP/once.jsonl") lines"
 # A monitor started after the kill never heard actor 1: absent, or gone.
@@ -134,7 +136,7 @@ PIDS+=($!)
   --secure "$TMP/sec" > "$TMP/sactor.log" 2>&1 &
 PIDS+=($!)
 train_with_all "$TMP/slearner.log" "$TMP/srun/progress.csv" 1 0 || fail "the secured run did not train"
-timeout 30 "$MONITOR" --run-id "$SRUN" --domain "$DOMAIN" --secure "$TMP/sec" --once --json \
+timeout 30 "$MONITOR" --run-id "$SRUN" --domain "$DOMAIN" --secure "$TMP/sec" --once --wait 10 --json \
   > "$TMP/secure.jsonl" 2> "$TMP/secure_monitor.log" || fail "the secured monitor failed"
 json_check "$TMP/secure.jsonl" 'd["learner"]["alive"] and d["learner"]["iteration"] >= 1 and actors[0]["alive"]' \
   || fail "the monitor identity did not read the heartbeats"
