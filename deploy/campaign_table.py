@@ -200,6 +200,21 @@ def render(root):
         cells = [mean_std([x[c] for x in v]) for c in cols]
         emit(f"| {scene} | {algo} | {len(v)} | " + " | ".join(
             f"{m:.3f} ± {sd:.3f}" if c in cols[:2] else f"{m:.1f} ± {sd:.1f}" for c, (m, sd) in zip(cols, cells)) + " |")
+    emit("\n## Per run (test success under each protocol; style of the final policy at 0 % rule-based "
+         "vehicles)\n")
+    emit("| run | final | last 3 | authors' selection | training, last 2 % | failures / episode (final) "
+         "| speed (km/h) | crash | LCF at the end (deg) |")
+    emit("|---|---|---|---|---|---|---|---|---|")
+    for r in sorted(runs, key=lambda r: (SCENES.index(r["scene"]), r["algo"], r["seed"])):
+        st = r["style"]
+        cells = ["-" if p not in r else f"{r[p]:.3f}" for p in PROTOCOLS]
+        cells.append(f"{r['train_success']:.3f}")
+        cells.append(f"{r['final_failures']:.1f}" if "final_failures" in r else "-")
+        cells.append(f"{st['speed_kmh_mean']:.1f}" if "speed_kmh_mean" in st else "-")
+        cells.append(f"{st['crash_mean']:.3f}" if "crash_mean" in st else "-")
+        copo = r["algo"].startswith("copo") and not math.isnan(r["lcf_deg"])
+        cells.append(f"{r['lcf_deg']:.1f}" if copo else "-")
+        emit(f"| {r['scene']}_{r['algo']}_s{r['seed']} | " + " | ".join(cells) + " |")
     total = sum(r["compute_s"] for r in runs)
     emit("\n## Compute\n")
     emit("Compute: the learner's sampling and update seconds (progress.csv). Wall-clock: the run's "

@@ -154,6 +154,11 @@ grep -q "^| parking_lot | paper | 1 / 1 | - | - | - |$" "$TMP/tables.md" \
   || fail "no CoPO-IPO row (one seed each: no t): $(cat "$TMP/tables.md")"
 sed -n '/^## Driving style/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot | ipo | 1 | [0-9.]* ± 0.000 | " \
   || fail "no driving-style row: $(cat "$TMP/tables.md")"
+# One row per run, with the LCF for CoPO only.
+sed -n '/^## Per run/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot_copo_s0 | [0-9.]* | [0-9.]* | [0-9.]* | [0-9.]* | [0-9.]* | [0-9.]* | [0-9.]* | -\?[0-9.]* |$" \
+  || fail "no per-run row for CoPO: $(cat "$TMP/tables.md")"
+sed -n '/^## Per run/,/^## Compute/p' "$TMP/tables.md" | grep -q "^| parking_lot_ipo_s0 | .* | - |$" \
+  || fail "no per-run row for IPO (no LCF): $(cat "$TMP/tables.md")"
 # The bootstrap interval of CoPO - IPO: inside the range of resampled means, around the
 # difference, the same on every call, and none for one seed.
 python3 - "$ROOT/deploy/campaign_table.py" <<'PY' || fail "bootstrap interval"
