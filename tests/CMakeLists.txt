@@ -89,9 +89,11 @@ add_test(NAME transport_bench_smoke COMMAND ${PROJECT_BINARY_DIR}/tests/bench/co
 set_tests_properties(transport_bench_smoke PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "\"ratio_to_bare\": [0-9.]+")
 add_test(NAME sweep_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(sweep_report PROPERTIES TIMEOUT 600)
-# RUN_SERIAL: its lane trains on one core for up to a few minutes.
 add_test(NAME campaign_estimate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_estimate_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_estimate PROPERTIES TIMEOUT 60)
+add_test(NAME campaign_bursts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_bursts_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(campaign_bursts PROPERTIES TIMEOUT 60)
+# RUN_SERIAL: its lane trains on one core for up to a few minutes.
 add_test(NAME campaign_lanes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_lanes_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(campaign_lanes PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 add_test(NAME authors_import COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/authors_import_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

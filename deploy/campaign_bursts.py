@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""The out-of-road bursts in the training curves of the collected campaign runs.
+
+    python3 deploy/campaign_bursts.py docs/results/campaign [--after 300000] [--onset 0.35]
+
+A burst is a stretch of iterations in which the share of lives that end out of road jumps from
+its usual few per cent: an onset is an iteration after --after env steps (once the policies
+drive) whose out_of_road_rate is at least --onset while the previous one's is below; an onset
+within --merge iterations of the previous one belongs to the same burst. A burst lasts until
+out_of_road_rate is back below --back. The KL beside each onset is the previous row's: that is
+the update whose policy sampled the onset's batch. Prints a per-run table (runs with bursts
+only) and a summary, in markdown.
+"""
+import argparse
+import csv
+import pathlib
+import statistics
+import sys
+
+
+def read_progress(path):
+    try:
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            rows = list(reader)
+        missing = {"env_steps", "out_of_road_rate", "kl"} - set(reader.fieldnames or ())
+        if missing:
+            raise KeyError(", ".join(sorted(missing)))
+        return [(int(r["env_steps"]), float(r["out_of_road_rate"]), float(r["kl"])) for r in rows]
+    except (OSError, KeyError, ValueError) as e:
+        raise SystemExit(f"campaign_bursts.py: {path}: unreadable progress (missing or bad: {e})")
+
+
+def bursts_of(rows, after, onset, merge, back):
+    """The run's bursts (each a dict) and the median out-of-road share after `after` env steps."""
+    window = [i for i, r in enumerate(rows) if r[0] > after and i > 0]
+    baseline = statistics.median(rows[i][1] for i in window) if window else float("nan")
+    out = []
+    for i in window:
+        if not (rows[i][1] >= onset > rows[i - 1][1]):
+            continue
+        if out and i - out[-1]["last_onset"] <= merge:
+            out[-1]["last_onset"] = i
+            out[-1]["onsets"].append(i)
+            continue
+        out.append({"first": i, "last_onset": i, "onsets": [i]})
+    for b in out:
+        end = next((j for j in range(b["last_onset"] + 1, len(rows)) if rows[j][1] < back), None)
+        b["iterations"] = (end - b["first"]) if end is not None else None  # None: still on at the end
+        b["peak"] = max(rows[j][1] for j in range(b["first"], end if end is not None else len(rows)))
+        b["kl_before"] = [rows[j - 1][2] for j in b["onsets"]]
+        b["env_steps"] = rows[b["first"]][0]
+        b["in_last_2pct"] = rows[b["first"]][0] > 0.98 * rows[-1][0] or (
+            end is None or rows[end][0] > 0.98 * rows[-1][0])
+    return out, baseline
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("root", type=pathlib.Path, help="the collected runs (docs/results/campaign)")
+    ap.add_argument("--after", type=int, default=300000, help="env steps before which nothing counts")
+    ap.add_argument("--onset", type=float, default=0.35, help="out_of_road_rate that starts a burst")
+    ap.add_argument("--merge", type=int, default=3, help="onsets this many iterations apart are one burst")
+    ap.add_argument("--back", type=float, default=0.15, help="out_of_road_rate that ends a burst")
+    a = ap.parse_args()
+    if not (0 < a.back <= a.onset <= 1) or a.merge < 0 or a.after < 0:
+        raise SystemExit("campaign_bursts.py: need 0 < --back <= --onset <= 1, --merge >= 0, --after >= 0")
+    runs = sorted(p.parent for p in a.root.glob("*_s*/progress.csv") if (p.parent / "protocols.csv").exists())
+    if not runs:
+        raise SystemExit(f"campaign_bursts.py: no collected runs under {a.root}")
+    table, baselines, all_bursts, all_kls = [], [], [], []
+    for d in runs:
+        rows = read_progress(d / "progress.csv")
+        bursts, baseline = bursts_of(rows, a.after, a.onset, a.merge, a.back)
+        baselines.append(baseline)
+        all_kls += [r[2] for r in rows if r[0] > a.after]
+        all_bursts += bursts
+        if bursts:
+            table.append((d.name, bursts, baseline))
+    print(f"# Out-of-road bursts in training ({len(runs)} collected runs)\n")
+    print(f"After {a.after} env steps; onset: out_of_road_rate >= {a.onset} after an iteration below it; "
+          f"onsets within {a.merge} iterations are one burst; it ends when the rate is below {a.back}.\n")
+    print("| run | usual share (median) | bursts | onsets | peaks | iterations | KL before the onsets |")
+    print("|---|---|---|---|---|---|---|")
+    for name, bursts, baseline in table:
+        def its(b):
+            return "on at the end" if b["iterations"] is None else str(b["iterations"])
+        print(f"| {name}{' (one in the last 2 %)' if any(b['in_last_2pct'] for b in bursts) else ''} | {baseline:.3f} | "
+              f"{len(bursts)} | {sum(len(b['onsets']) for b in bursts)} | "
+              f"{', '.join(f'{peak:.2f}' for peak in (b['peak'] for b in bursts))} | "
+              f"{', '.join(its(b) for b in bursts)} | "
+              f"{', '.join(f'{k:.4f}' for b in bursts for k in b['kl_before'])} |")
+    kls = sorted(k for b in all_bursts for k in b["kl_before"])
+    lengths = [b["iterations"] for b in all_bursts if b["iterations"] is not None]
+    print()
+    print(f"- usual out-of-road share after {a.after} env steps: median over runs "
+          f"{statistics.median(baselines):.3f}, range {min(baselines):.3f}-{max(baselines):.3f}")
+    print(f"- {len(all_bursts)} bursts ({len(kls)} onsets) in {len(table)} of {len(runs)} runs")
+    if all_bursts:
+        peaks = [b["peak"] for b in all_bursts]
+        print(f"- peaks {min(peaks):.2f}-{max(peaks):.2f}; lengths {min(lengths)}-{max(lengths)} iterations "
+              f"(median {statistics.median(lengths):g})" if lengths else f"- peaks {min(peaks):.2f}-{max(peaks):.2f}")
+        print(f"- KL of the update before an onset: median {statistics.median(kls):.4f} "
+              f"(every update after {a.after} env steps: {statistics.median(all_kls):.4f}), "
+              f"<= 0.0125 in {sum(k <= 0.0125 for k in kls)} of {len(kls)}, "
+              f"> 0.015 in {sum(k > 0.015 for k in kls)} ({', '.join(f'{k:.3f}' for k in kls if k > 0.015)})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

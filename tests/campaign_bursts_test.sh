@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# deploy/campaign_bursts.py on a synthetic collected run: onsets only after --after, two onsets
+# close together merged into one burst, a burst's length and peak, the KL of the update before
+# the onset, a burst still on at the end, and clear errors for a bad tree or flags.
+set -uo pipefail
+ROOT="${1:?source dir}"
+TMP="$(mktemp -d)"
+trap 'rm -rf "$TMP"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+bursts() { python3 "$ROOT/deploy/campaign_bursts.py" "$TMP/c" "$@"; }
+# progress ROWS...: each row "OUT_OF_ROAD KL"; iteration i is at i * 1000 env steps.
+progress() {
+  local dir="$TMP/c/$1" i=0; shift
+  mkdir -p "$dir" && printf 'protocol,success\nfinal,0.5\n' > "$dir/protocols.csv"
+  echo "iteration,env_steps,out_of_road_rate,kl" > "$dir/progress.csv"
+  for row in "$@"; do i=$((i + 1)); echo "$i,$((i * 1000)),${row% *},${row#* }" >> "$dir/progress.csv"; done
+}
+# Iterations 1-2 are before --after 2500 (a high rate there is no onset); onset at 4 after the
+# update of row 3 (KL 0.02); 5 dips below 0.35 and 6 rises again: merged; back below 0.15 at 8.
+progress tollgate_copo_s0 "0.9 0.01" "0.05 0.01" "0.05 0.02" "0.50 0.01" "0.20 0.01" "0.70 0.01" \
+  "0.30 0.01" "0.10 0.01" "0.05 0.01" "0.05 0.01"
+out="$(bursts --after 2500)" || fail "rc $?: $out"
+echo "$out" | grep -qx '| tollgate_copo_s0 | 0.150 | 1 | 2 | 0.70 | 4 | 0.0200, 0.0100 |' || fail "the burst: $out"
+echo "$out" | grep -qx -- '- 1 bursts (2 onsets) in 1 of 1 runs' || fail "summary: $out"
+# With --merge 1 the two onsets are two bursts; the first ends at 5, the second at 8 (7's 0.30 is not below --back 0.3).
+out="$(bursts --after 2500 --merge 1 --back 0.3)" || fail "rc $?: $out"
+echo "$out" | grep -qx '| tollgate_copo_s0 | 0.150 | 2 | 2 | 0.50, 0.70 | 1, 2 | 0.0200, 0.0100 |' || fail "--merge 1: $out"
+# A burst still on at the end, in the run's last 2 %; a run without bursts is counted, not listed.
+progress tollgate_ipo_s0 "0.05 0.01" "0.05 0.01" "0.05 0.01" "0.60 0.03"
+out="$(bursts --after 2500)" || fail "rc $?: $out"
+echo "$out" | grep -qx '| tollgate_ipo_s0 (one in the last 2 %) | 0.325 | 1 | 1 | 0.60 | on at the end | 0.0100 |' || fail "open burst: $out"
+progress bottleneck_ipo_s0 "0.05 0.01" "0.05 0.01" "0.05 0.01"
+out="$(bursts --after 2500)" || fail "rc $?: $out"
+echo "$out" | grep -q 'in 2 of 3 runs' || fail "runs without bursts: $out"
+echo "$out" | grep -q bottleneck_ipo_s0 && fail "a run without bursts is listed: $out"
+# Bad input: named errors, rc != 0.
+out="$(bursts --onset 0.1 --back 0.2 2>&1)" && fail "--back above --onset accepted"
+echo "$out" | grep -q -- '--back <= --onset' || fail "flag error: $out"
+echo "env_steps,kl" > "$TMP/c/bottleneck_ipo_s0/progress.csv"
+out="$(bursts 2>&1)" && fail "a progress.csv without out_of_road_rate accepted"
+echo "$out" | grep -q 'bottleneck_ipo_s0/progress.csv: unreadable progress' || fail "named error: $out"
+out="$(python3 "$ROOT/deploy/campaign_bursts.py" "$TMP/none" 2>&1)" && fail "an empty tree accepted"
+echo "$out" | grep -q 'no collected runs' || fail "empty tree error: $out"
+echo "campaign_bursts: all checks passed"
