@@ -41,7 +41,9 @@ STEPS=1000000 SNAPSHOT=16000  # the authors' checkpoint interval: 10 iterations 
 # delay_done 25) comes early: the published figures were trained with it, and its IPO is the
 # control for its CoPO (KL 0.2 and delay_done 25 are IPO's too). copo_radius40 is the paper
 # preset with the 40 m radius only: which of the three differences moves CoPO (next, as the
-# control left IPO where the paper preset has it while CoPO gained 0.08).
+# control left IPO where the paper preset has it while CoPO gained 0.08). The Roundabout's
+# copo_radius40 comes last: its authors-code CoPO drove slower than the paper one without
+# crashing less, and this tells the radius from the preset's other two differences there.
 PLAN="
 intersection copo,ipo 5 6 7
 intersection copo_authors_code 0 1 2 3
@@ -56,6 +58,7 @@ intersection cl,mfpo 0 1 2 3
 roundabout cl,mfpo 0 1 2 3
 intersection ccppo 0 1
 tollgate copo_metadrive_rules,ipo_metadrive_rules 0 1
+roundabout copo_radius40 0 1 2 3
 intersection copo,ipo 0 1 2 3 4
 "
 
