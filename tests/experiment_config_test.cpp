@@ -90,19 +90,22 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
     ++loaded;
   }
   // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2 + IPO, the Tollgate's
-  // MetaDrive rules for CoPO and IPO, the Intersection's 40 m-radius ablation.
-  EXPECT_EQ(loaded, 39);
+  // MetaDrive rules for CoPO and IPO, the 40 m-radius ablation on the Intersection and the
+  // Roundabout.
+  EXPECT_EQ(loaded, 40);
 }
 
-// The ablation differs from the paper preset's config in the neighbourhood radius only.
+// Each ablation differs from the paper preset's config in the neighbourhood radius only.
 TEST(ExperimentConfig, RadiusAblationDiffersFromThePaperPresetInTheRadiusOnly) {
-  const std::string dir = COPO_SOURCE_DIR "/deploy/configs/intersection_copo";
-  TrainConfig ablation = load_experiment_file(dir + "_radius40.pbtxt");
-  const TrainConfig paper = load_experiment_file(dir + ".pbtxt");
-  EXPECT_EQ(ablation.neighbourhood_radius, 40.0);
-  EXPECT_EQ(paper.neighbourhood_radius, 10.0);
-  ablation.neighbourhood_radius = paper.neighbourhood_radius;
-  EXPECT_EQ(to_proto(ablation).SerializeAsString(), to_proto(paper).SerializeAsString());
+  for (const char* scene : {"intersection", "roundabout"}) {
+    const std::string base = std::string(COPO_SOURCE_DIR "/deploy/configs/") + scene + "_copo";
+    TrainConfig ablation = load_experiment_file(base + "_radius40.pbtxt");
+    const TrainConfig paper = load_experiment_file(base + ".pbtxt");
+    EXPECT_EQ(ablation.neighbourhood_radius, 40.0) << scene;
+    EXPECT_EQ(paper.neighbourhood_radius, 10.0) << scene;
+    ablation.neighbourhood_radius = paper.neighbourhood_radius;
+    EXPECT_EQ(to_proto(ablation).SerializeAsString(), to_proto(paper).SerializeAsString()) << scene;
+  }
 }
 
 // The Tollgate variant configs select MetaDrive's rules; the plain ones do not.
