@@ -23,6 +23,7 @@ def read_progress(path):
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
             rows = list(reader)
+        # The header too: a progress.csv without the columns is bad even with no rows yet.
         missing = {"env_steps", "out_of_road_rate", "kl"} - set(reader.fieldnames or ())
         if missing:
             raise KeyError(", ".join(sorted(missing)))
@@ -49,9 +50,7 @@ def bursts_of(rows, after, onset, merge, back):
         b["iterations"] = (end - b["first"]) if end is not None else None  # None: still on at the end
         b["peak"] = max(rows[j][1] for j in range(b["first"], end if end is not None else len(rows)))
         b["kl_before"] = [rows[j - 1][2] for j in b["onsets"]]
-        b["env_steps"] = rows[b["first"]][0]
-        b["in_last_2pct"] = rows[b["first"]][0] > 0.98 * rows[-1][0] or (
-            end is None or rows[end][0] > 0.98 * rows[-1][0])
+        b["in_last_2pct"] = end is None or rows[end][0] > 0.98 * rows[-1][0]  # on there
     return out, baseline
 
 
@@ -72,7 +71,8 @@ def main():
     for d in runs:
         rows = read_progress(d / "progress.csv")
         bursts, baseline = bursts_of(rows, a.after, a.onset, a.merge, a.back)
-        baselines.append(baseline)
+        if baseline == baseline:  # nan: the run has no iteration after --after
+            baselines.append(baseline)
         all_kls += [r[2] for r in rows if r[0] > a.after]
         all_bursts += bursts
         if bursts:
@@ -83,23 +83,23 @@ def main():
     print("| run | usual share (median) | bursts | onsets | peaks | iterations | KL before the onsets |")
     print("|---|---|---|---|---|---|---|")
     for name, bursts, baseline in table:
-        def its(b):
-            return "on at the end" if b["iterations"] is None else str(b["iterations"])
-        print(f"| {name}{' (one in the last 2 %)' if any(b['in_last_2pct'] for b in bursts) else ''} | {baseline:.3f} | "
-              f"{len(bursts)} | {sum(len(b['onsets']) for b in bursts)} | "
-              f"{', '.join(f'{peak:.2f}' for peak in (b['peak'] for b in bursts))} | "
-              f"{', '.join(its(b) for b in bursts)} | "
-              f"{', '.join(f'{k:.4f}' for b in bursts for k in b['kl_before'])} |")
+        label = name + (" (one in the last 2 %)" if any(b["in_last_2pct"] for b in bursts) else "")
+        peaks = ", ".join(f"{b['peak']:.2f}" for b in bursts)
+        lengths = ", ".join("on at the end" if b["iterations"] is None else str(b["iterations"]) for b in bursts)
+        kl = ", ".join(f"{k:.4f}" for b in bursts for k in b["kl_before"])
+        print(f"| {label} | {baseline:.3f} | {len(bursts)} | {sum(len(b['onsets']) for b in bursts)} | "
+              f"{peaks} | {lengths} | {kl} |")
     kls = sorted(k for b in all_bursts for k in b["kl_before"])
     lengths = [b["iterations"] for b in all_bursts if b["iterations"] is not None]
     print()
-    print(f"- usual out-of-road share after {a.after} env steps: median over runs "
-          f"{statistics.median(baselines):.3f}, range {min(baselines):.3f}-{max(baselines):.3f}")
+    if baselines:
+        print(f"- usual out-of-road share after {a.after} env steps: median over runs "
+              f"{statistics.median(baselines):.3f}, range {min(baselines):.3f}-{max(baselines):.3f}")
     print(f"- {len(all_bursts)} bursts ({len(kls)} onsets) in {len(table)} of {len(runs)} runs")
     if all_bursts:
         peaks = [b["peak"] for b in all_bursts]
-        print(f"- peaks {min(peaks):.2f}-{max(peaks):.2f}; lengths {min(lengths)}-{max(lengths)} iterations "
-              f"(median {statistics.median(lengths):g})" if lengths else f"- peaks {min(peaks):.2f}-{max(peaks):.2f}")
+        ended = f"; lengths {min(lengths)}-{max(lengths)} iterations (median {statistics.median(lengths):g})"
+        print(f"- peaks {min(peaks):.2f}-{max(peaks):.2f}{ended if lengths else ''}")
         print(f"- KL of the update before an onset: median {statistics.median(kls):.4f} "
               f"(every update after {a.after} env steps: {statistics.median(all_kls):.4f}), "
               f"<= 0.0125 in {sum(k <= 0.0125 for k in kls)} of {len(kls)}, "
