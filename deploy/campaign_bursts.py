@@ -8,14 +8,19 @@ its usual few per cent: an onset is an iteration after --after env steps (once t
 drive) whose out_of_road_rate is at least --onset while the previous one's is below; an onset
 within --merge iterations of the previous one belongs to the same burst. A burst lasts until
 out_of_road_rate is back below --back. The KL beside each onset is the previous row's: that is
-the update whose policy sampled the onset's batch. Prints a per-run table (runs with bursts
-only) and a summary, in markdown.
+the update whose policy sampled the onset's batch. The lead-up of a burst is the out-of-road
+share over the run's usual one (its median after --after) in the iterations before its first
+onset; a burst whose previous iteration is within 0.05 of the usual share is a jump, the others
+climb. Prints a per-run table (runs with bursts only) and a summary, in markdown.
 """
 import argparse
 import csv
 import pathlib
 import statistics
 import sys
+
+LEAD = (-3, -2, -1, 0)  # the iterations around a burst's first onset whose excess share is shown
+JUMP = 0.05  # a burst whose previous iteration's excess share is below this jumps in one update
 
 
 def read_progress(path):
@@ -51,6 +56,8 @@ def bursts_of(rows, after, onset, merge, back):
         b["peak"] = max(rows[j][1] for j in range(b["first"], end if end is not None else len(rows)))
         b["kl_before"] = [rows[j - 1][2] for j in b["onsets"]]
         b["in_last_2pct"] = end is None or rows[end][0] > 0.98 * rows[-1][0]  # on there
+        b["lead"] = {k: rows[b["first"] + k][1] - baseline for k in LEAD if b["first"] + k >= 0}
+        b["jump"] = b["lead"][-1] < JUMP
     return out, baseline
 
 
@@ -104,6 +111,14 @@ def main():
               f"(every update after {a.after} env steps: {statistics.median(all_kls):.4f}), "
               f"<= 0.0125 in {sum(k <= 0.0125 for k in kls)} of {len(kls)}, "
               f"> 0.015 in {sum(k > 0.015 for k in kls)} ({', '.join(f'{k:.3f}' for k in kls if k > 0.015)})")
+        lead = ", ".join(f"{k} {statistics.median(b['lead'][k] for b in all_bursts if k in b['lead']):+.3f}"
+                         for k in LEAD)
+        jumps = [b for b in all_bursts if b["jump"]]
+        jump_kls = ", ".join(f"{b['kl_before'][0]:.4f}" for b in jumps) or "none"
+        print(f"- lead-up, the out-of-road share over the run's usual one at the iterations before a burst's "
+              f"first onset (median over bursts): {lead}; {len(jumps)} of {len(all_bursts)} bursts jump "
+              f"(the iteration before within {JUMP} of the usual share), the others climb; KL before the "
+              f"jumps: {jump_kls}")
     return 0
 
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # deploy/campaign_bursts.py on a synthetic collected run: onsets only after --after, two onsets
 # close together merged into one burst, a burst's length and peak, the KL of the update before
-# the onset, a burst still on at the end, and clear errors for a bad tree or flags.
+# the onset, its lead-up (a jump or a climb), a burst still on at the end, and clear errors for
+# a bad tree or flags.
 set -uo pipefail
 ROOT="${1:?source dir}"
 TMP="$(mktemp -d)"
@@ -22,6 +23,11 @@ progress tollgate_copo_s0 "0.9 0.01" "0.05 0.01" "0.05 0.02" "0.50 0.01" "0.20 0
 out="$(bursts --after 2500)" || fail "rc $?: $out"
 echo "$out" | grep -qx '| tollgate_copo_s0 | 0.150 | 1 | 2 | 0.70 | 4 | 0.0200, 0.0100 |' || fail "the burst: $out"
 echo "$out" | grep -qx -- '- 1 bursts (2 onsets) in 1 of 1 runs' || fail "summary: $out"
+# Its lead-up over the usual 0.150 (row 1's 0.9 is before --after but still shown); row 3 is
+# within 0.05 of the usual share, so the burst jumps.
+echo "$out" | grep -q -- 'median over bursts): -3 +0.750, -2 -0.100, -1 -0.100, 0 +0.350; 1 of 1 bursts jump' \
+  || fail "lead-up: $out"
+echo "$out" | grep -q 'KL before the jumps: 0.0200$' || fail "KL before the jump: $out"
 # With --merge 1 the two onsets are two bursts; the first ends at 5, the second at 8 (7's 0.30 is not below --back 0.3).
 out="$(bursts --after 2500 --merge 1 --back 0.3)" || fail "rc $?: $out"
 echo "$out" | grep -qx '| tollgate_copo_s0 | 0.150 | 2 | 2 | 0.50, 0.70 | 1, 2 | 0.0200, 0.0100 |' || fail "--merge 1: $out"
@@ -33,6 +39,12 @@ progress bottleneck_ipo_s0 "0.05 0.01" "0.05 0.01" "0.05 0.01"
 out="$(bursts --after 2500)" || fail "rc $?: $out"
 echo "$out" | grep -q 'in 2 of 3 runs' || fail "runs without bursts: $out"
 echo "$out" | grep -q bottleneck_ipo_s0 && fail "a run without bursts is listed: $out"
+# A burst that climbs: the iteration before the onset is 0.15 over the usual 0.15.
+progress parking_lot_ipo_s0 "0.05 0.01" "0.05 0.01" "0.10 0.01" "0.20 0.01" "0.30 0.01" "0.40 0.01" \
+  "0.05 0.01" "0.05 0.01"
+out="$(bursts --after 2500)" || fail "rc $?: $out"
+echo "$out" | grep -q '2 of 3 bursts jump .* the others climb; KL before the jumps: 0.0200, 0.0100$' \
+  || fail "a climbing burst: $out"
 # Bad input: named errors, rc != 0.
 out="$(bursts --onset 0.1 --back 0.2 2>&1)" && fail "--back above --onset accepted"
 echo "$out" | grep -q -- '--back <= --onset' || fail "flag error: $out"
