@@ -323,6 +323,8 @@ void concat_batches(std::span<const Batch* const> parts, Batch& out) {
     m.ended += b->metrics.ended;
     m.reward_sum += b->metrics.reward_sum;
     m.episodes += b->metrics.episodes;
+    for (const auto& [source, tally] : b->metrics.ended_by_source)
+      m.ended_by_source[source] += tally;
     n0 += k;
     b0 += kb;
   }

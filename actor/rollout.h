@@ -4,6 +4,7 @@
 // when its agent ends, or is cut by the batch boundary and then bootstraps from the agent's
 // latest observation). Also computes the neighbourhood and global rewards of each step. The
 // actor process will reuse this code.
+#include <map>
 #include <memory>
 #include <span>
 #include <unordered_map>
@@ -34,6 +35,10 @@ struct EpisodeMetrics {
   sim::TerminationTally ended;
   double reward_sum = 0.0;  // summed over ended agents' whole lives
   long episodes = 0;
+  // `ended` split by where the lives were lived: the sampler's scene index (copo_train) or the
+  // actor id (copo_learner). Set by whoever knows the source, merged by concat_batches; it tells
+  // a burst of bad endings in one scene or actor from one in all of them.
+  std::map<long, sim::TerminationTally> ended_by_source;
 };
 
 struct Batch {

@@ -23,6 +23,7 @@ Sampler::Sampler(const TrainConfig& config, int stream)
 void Sampler::collect_fragment(const nn::Mlp<float>& policy, const LcfDistribution& lcf,
                                Batch& out) {
   envs_[next_]->collect(policy, lcf, out);
+  out.metrics.ended_by_source = {{next_, out.metrics.ended}};
   next_ = (next_ + 1) % num_envs();
 }
 

@@ -174,6 +174,7 @@ Batch from_fragment(const wire::TrajectoryFragment& f) {
                     std::to_string(b.metrics.ended.total()) + ")");
   b.metrics.reward_sum = m.reward_sum();
   b.metrics.episodes = m.episodes();
+  b.metrics.ended_by_source = {{f.actor_id(), b.metrics.ended}};
   return b;
 }
 

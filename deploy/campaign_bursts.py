@@ -11,7 +11,11 @@ out_of_road_rate is back below --back. The KL beside each onset is the previous 
 the update whose policy sampled the onset's batch. The lead-up of a burst is the out-of-road
 share over the run's usual one (its median after --after) in the iterations before its first
 onset; a burst whose previous iteration is within 0.05 of the usual share is a jump, the others
-climb. Prints a per-run table (runs with bursts only) and a summary, in markdown.
+climb. Where a run has ends_by_source.csv (runs trained after it was added), each burst's first
+onset is also split by source, the scene or actor the lives were lived in: the out-of-road share
+of each, and how many are above --back, which tells a burst in every scene at once (the policy)
+from one in a single scene (that scene's state). Prints a per-run table (runs with bursts only)
+and a summary, in markdown.
 """
 import argparse
 import csv
@@ -32,9 +36,28 @@ def read_progress(path):
         missing = {"env_steps", "out_of_road_rate", "kl"} - set(reader.fieldnames or ())
         if missing:
             raise KeyError(", ".join(sorted(missing)))
-        return [(int(r["env_steps"]), float(r["out_of_road_rate"]), float(r["kl"])) for r in rows]
+        it = [int(r["iteration"]) if r.get("iteration") else i + 1 for i, r in enumerate(rows)]
+        return [(int(r["env_steps"]), float(r["out_of_road_rate"]), float(r["kl"]), it[i]) for i, r in enumerate(rows)]
     except (OSError, KeyError, ValueError) as e:
         raise SystemExit(f"campaign_bursts.py: {path}: unreadable progress (missing or bad: {e})")
+
+
+def read_ends(path):
+    """{iteration: {source: (ended, out_of_road)}} from ends_by_source.csv; the last row of an
+    (iteration, source) wins (a resumed run repeats the iterations after its checkpoint)."""
+    try:
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            rows = list(reader)
+        missing = {"iteration", "source", "agents_ended", "out_of_road"} - set(reader.fieldnames or ())
+        if missing:
+            raise KeyError(", ".join(sorted(missing)))
+        out = {}
+        for r in rows:
+            out.setdefault(int(r["iteration"]), {})[int(r["source"])] = (int(r["agents_ended"]), int(r["out_of_road"]))
+        return out
+    except (OSError, KeyError, ValueError) as e:
+        raise SystemExit(f"campaign_bursts.py: {path}: unreadable ends by source (missing or bad: {e})")
 
 
 def bursts_of(rows, after, onset, merge, back):
@@ -74,10 +97,16 @@ def main():
     runs = sorted(p.parent for p in a.root.glob("*_s*/progress.csv") if (p.parent / "protocols.csv").exists())
     if not runs:
         raise SystemExit(f"campaign_bursts.py: no collected runs under {a.root}")
-    table, baselines, all_bursts, all_kls = [], [], [], []
+    table, baselines, all_bursts, all_kls, split = [], [], [], [], []
     for d in runs:
         rows = read_progress(d / "progress.csv")
         bursts, baseline = bursts_of(rows, a.after, a.onset, a.merge, a.back)
+        if bursts and (d / "ends_by_source.csv").exists():
+            ends = read_ends(d / "ends_by_source.csv")
+            for b in bursts:
+                by = ends.get(rows[b["first"]][3])
+                if by:
+                    split.append((d.name, rows[b["first"]][0], by))
         if baseline == baseline:  # nan: the run has no iteration after --after
             baselines.append(baseline)
         all_kls += [r[2] for r in rows if r[0] > a.after]
@@ -119,6 +148,18 @@ def main():
               f"first onset (median over bursts): {lead}; {len(jumps)} of {len(all_bursts)} bursts jump "
               f"(the iteration before within {JUMP} of the usual share), the others climb; KL before the "
               f"jumps: {jump_kls}")
+    if split:
+        print(f"\n## By source at each burst's first onset ({len(split)} bursts in runs with ends_by_source.csv)\n")
+        print(f"| run | env steps | out-of-road share per source (out of road / ended) | sources above {a.back} |")
+        print("|---|---|---|---|")
+        every = 0
+        for name, steps, by in split:
+            shares = {k: (o / e if e else 0.0) for k, (e, o) in by.items()}
+            above = sum(v >= a.back for v in shares.values())
+            every += above == len(by)
+            cells = ", ".join(f"{k}: {shares[k]:.2f} ({o}/{e})" for k, (e, o) in sorted(by.items()))
+            print(f"| {name} | {steps} | {cells} | {above} of {len(by)} |")
+        print(f"\n- every source above {a.back} at the onset in {every} of {len(split)} bursts")
     return 0
 
 

@@ -4,7 +4,8 @@
 # (policy.bin, about 0.4 MB; the 7 MB checkpoint.bin stays in the run directory for resuming),
 # its test evaluations under the three protocols (protocols.csv: final, last3, authors; made
 # here while the snapshots exist), its evaluation with 0/25/50/75 % rule-based vehicles
-# (evaluation.csv), the machine it ran on and how long collecting took (hardware.txt).
+# (evaluation.csv), the machine it ran on and how long collecting took (hardware.txt), and how
+# lives ended per scene (ends_by_source.csv, about 0.1 MB; runs trained before it have none).
 # Collecting again replaces them.
 # Usage: deploy/collect_run.sh RUN_DIR DEST [--episodes N]
 set -euo pipefail
@@ -52,6 +53,7 @@ mkdir -p "$DEST"
 stage="$out.staged.$$"
 rm -rf "$stage" && mkdir "$stage"
 cp "$RUN/progress.csv" "$RUN/policy.bin" "$tmp/protocols.csv" "$tmp/evaluation.csv" "$tmp/hardware.txt" "$stage/"
+[ -f "$RUN/ends_by_source.csv" ] && cp "$RUN/ends_by_source.csv" "$stage/"
 if [ -d "$out" ]; then
   mv "$out" "$out.old.$$" && mv "$stage" "$out" && rm -rf "$out.old.$$"
 else

@@ -3,6 +3,7 @@
 # (actor/CMakeLists.txt has what it shares with the actors).
 add_library(copo_learner_core STATIC copo_trainer.cpp network_backend.cpp checkpoint.cpp
                                      policy_export.cpp weights_import.cpp progress_log.cpp
+                                     ends_log.cpp
                                      eval_protocols.cpp run_output.cpp local_trainer.cpp)
 target_include_directories(copo_learner_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)

@@ -30,6 +30,7 @@ RunOutput::RunOutput(const RunOutputSettings& settings, const CopoTrainer& train
     : settings_(settings),
       checkpoint_path_(made(settings.run_dir) + "/checkpoint.bin"),
       progress_(settings.run_dir + "/progress.csv", settings.resumed),
+      ends_(settings.run_dir + "/ends_by_source.csv", settings.resumed),
       start_(std::chrono::steady_clock::now()),
       start_steps_(trainer.env_steps()) {}
 
@@ -39,6 +40,7 @@ void RunOutput::iteration(const CopoTrainer& trainer, const IterationStats& s, P
   x.env_steps_per_s = (s.env_steps - start_steps_) / x.elapsed_s;
   x.max_env_steps = trainer.config().max_env_steps;
   progress_.row(s, x);
+  ends_.rows(s);
   std::printf("%s\n", progress_line(s, x, settings_.distributed).c_str());
   std::fflush(stdout);
   if (s.iteration % settings_.checkpoint_every == 0)

@@ -1,11 +1,12 @@
 #pragma once
 // What every training process leaves in its run directory, written in one place for copo_train
-// and copo_learner: a progress.csv row and a printed line per iteration, a checkpoint every N
-// iterations and at the end, snapshots every N env steps.
+// and copo_learner: a progress.csv row, ends_by_source.csv rows and a printed line per
+// iteration, a checkpoint every N iterations and at the end, snapshots every N env steps.
 #include <chrono>
 #include <string>
 
 #include "learner/copo_trainer.h"
+#include "learner/ends_log.h"
 #include "learner/progress_log.h"
 #include "learner/snapshots.h"
 
@@ -38,6 +39,7 @@ class RunOutput {
   RunOutputSettings settings_;
   std::string checkpoint_path_;
   ProgressLog progress_;
+  EndsLog ends_;
   std::chrono::steady_clock::time_point start_;
   long start_steps_;
 };

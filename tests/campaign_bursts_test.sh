@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # deploy/campaign_bursts.py on a synthetic collected run: onsets only after --after, two onsets
 # close together merged into one burst, a burst's length and peak, the KL of the update before
-# the onset, its lead-up (a jump or a climb), a burst still on at the end, and clear errors for
-# a bad tree or flags.
+# the onset, its lead-up (a jump or a climb), a burst still on at the end, the split by source of
+# a run with ends_by_source.csv, and clear errors for a bad tree or flags.
 set -uo pipefail
 ROOT="${1:?source dir}"
 TMP="$(mktemp -d)"
@@ -45,6 +45,20 @@ progress parking_lot_ipo_s0 "0.05 0.01" "0.05 0.01" "0.10 0.01" "0.20 0.01" "0.3
 out="$(bursts --after 2500)" || fail "rc $?: $out"
 echo "$out" | grep -q '2 of 3 bursts jump .* the others climb; KL before the jumps: 0.0200, 0.0100$' \
   || fail "a climbing burst: $out"
+# With ends_by_source.csv, the first onset split by source: parking_lot_ipo_s0's burst starts
+# at iteration 6; there scene 0 is at 0.60 and scene 1 at 0.10, so one of two is above 0.15.
+e="$TMP/c/parking_lot_ipo_s0/ends_by_source.csv"
+echo "iteration,env_steps,source,agents_ended,success,crash,out_of_road,max_step" > "$e"
+echo "6,6000,0,10,2,1,5,2" >> "$e"  # replaced by the repeat below (a resumed run)
+echo "6,6000,1,10,8,1,1,0" >> "$e"
+echo "6,6000,0,10,3,1,6,0" >> "$e"
+out="$(bursts --after 2500)" || fail "rc $?: $out"
+echo "$out" | grep -qx '| parking_lot_ipo_s0 | 6000 | 0: 0.60 (6/10), 1: 0.10 (1/10) | 1 of 2 |' || fail "by source: $out"
+echo "$out" | grep -qx -- '- every source above 0.15 at the onset in 0 of 1 bursts' || fail "by-source summary: $out"
+echo "iteration,source" > "$e"
+out="$(bursts --after 2500 2>&1)" && fail "an ends_by_source.csv without its columns accepted"
+echo "$out" | grep -q 'parking_lot_ipo_s0/ends_by_source.csv: unreadable' || fail "named ends error: $out"
+rm "$e"
 # Bad input: named errors, rc != 0.
 out="$(bursts --onset 0.1 --back 0.2 2>&1)" && fail "--back above --onset accepted"
 echo "$out" | grep -q -- '--back <= --onset' || fail "flag error: $out"

@@ -44,6 +44,34 @@ TEST(SamplingLayout, ABatchIsWholeRoundsOfFragments) {
   EXPECT_THROW(validate(bad), ConfigError);
 }
 
+TEST(SamplingLayout, EndingsAreCountedPerScene) {
+  const TrainConfig c = layout_config(2, 250, 1000);  // long enough for lives to end
+  LocalTrainer t(c);
+  Sampler a(c), b(c);
+  Batch batch;
+  a.collect_batch(t.policy(), t.lcf(), batch);
+  ASSERT_GT(batch.metrics.ended.total(), 0) << "no life ended: the split is not exercised";
+  // Scene 0 and scene 1, summing to the batch's endings.
+  ASSERT_EQ(batch.metrics.ended_by_source.size(), 2u);
+  sim::TerminationTally sum;
+  for (const auto& [source, tally] : batch.metrics.ended_by_source) {
+    EXPECT_TRUE(source == 0 || source == 1) << source;
+    sum += tally;
+  }
+  EXPECT_EQ(sum, batch.metrics.ended);
+  // Each scene's count is its own fragments': the same sampler fragment by fragment.
+  sim::TerminationTally scene[2];
+  Batch fragment;
+  for (int k = 0; k < 4; ++k) {
+    b.collect_fragment(t.policy(), t.lcf(), fragment);
+    ASSERT_EQ(fragment.metrics.ended_by_source.size(), 1u);
+    EXPECT_EQ(fragment.metrics.ended_by_source.begin()->first, k % 2);
+    scene[k % 2] += fragment.metrics.ended;
+  }
+  EXPECT_EQ(batch.metrics.ended_by_source.at(0), scene[0]);
+  EXPECT_EQ(batch.metrics.ended_by_source.at(1), scene[1]);
+}
+
 TEST(SamplingLayout, SegmentsAreCutAtFragmentEndsAndScenesTakeTurns) {
   const TrainConfig c = layout_config(2, 25, 100);
   LocalTrainer t(c);

@@ -40,4 +40,28 @@ run two_b 2
 # The success / crash columns of progress.csv agree too.
 cmp <(cut -d, -f1-8 "$TMP/single/progress.csv") <(cut -d, -f1-8 "$TMP/one/progress.csv") \
   || fail "progress.csv of copo_train and the synchronous run differ"
+# ends_by_source.csv: per iteration, its sources are the scenes (copo_train) or the actors
+# (the learner), and their endings sum to progress.csv's agents_ended.
+# ends_check RUN SOURCES [ANY]: the sources each iteration must list, e.g. "0 1"; ANY 1: some
+# life must have ended (600 env steps are short: not every run has an ending).
+ends_check() {
+  awk -F, -v want="$2" -v any="${3:-0}" '
+    FNR == 1 { if (NR == 1) for (i = 1; i <= NF; i++) col[$i] = i; next }
+    NR == FNR { total[$1] = $col["agents_ended"]; iters++; next }
+    { if ($4 != $5 + $6 + $7 + $8) { print "row " FNR ": ended is not the sum of its kinds"; bad = 1 }
+      sum[$1] += $4; seen[$1] = seen[$1] (seen[$1] == "" ? "" : " ") $3 }
+    END {
+      for (i in total) {
+        if (seen[i] != want) { print "iteration " i ": sources \"" seen[i] "\", not \"" want "\""; bad = 1 }
+        if (sum[i] != total[i]) { print "iteration " i ": " sum[i] " ended, progress.csv says " total[i]; bad = 1 }
+        ended += total[i]
+      }
+      if (iters < 3) { print iters " iterations"; bad = 1 }
+      if (any && ended == 0) { print "no life ended: nothing was checked"; bad = 1 }
+      exit bad
+    }' "$1/progress.csv" "$1/ends_by_source.csv" || fail "$1/ends_by_source.csv does not add up"
+}
+ends_check "$TMP/single" "0 1" 1
+ends_check "$TMP/one" "0"
+ends_check "$TMP/two_a" "0 1"
 echo "synchronous runs reproduce: $(digest "$TMP/one.log") (1 actor = copo_train), $(digest "$TMP/two_a.log") (2 actors, twice)"

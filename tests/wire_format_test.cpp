@@ -70,7 +70,12 @@ TEST(WireFormat, FragmentRoundTripThroughCdr) {
     EXPECT_EQ(g.actor_id(), 3);
     EXPECT_EQ(g.sequence_number(), 17u);
     EXPECT_EQ(g.policy_version(), 5u);
-    expect_same_training_data(b, from_fragment(g));
+    const Batch back = from_fragment(g);
+    expect_same_training_data(b, back);
+    // The learner counts the fragment's endings under its actor.
+    ASSERT_EQ(back.metrics.ended_by_source.size(), 1u);
+    EXPECT_EQ(back.metrics.ended_by_source.begin()->first, 3);
+    EXPECT_EQ(back.metrics.ended_by_source.begin()->second, b.metrics.ended);
   }
 }
 
