@@ -133,7 +133,7 @@ cmp -s "$TMP/report/protocols.csv" "$TMP/fresh/protocols.csv" \
 # A finished run collected for git: what the report needs, without the checkpoint.
 bash "$ROOT/deploy/collect_run.sh" "$TMP/sweep/parking_lot_ipo_s0" "$TMP/collected" --episodes 1 > "$TMP/log" 2>&1 \
   || fail "collect_run.sh failed"
-for f in progress.csv policy.bin protocols.csv evaluation.csv hardware.txt; do
+for f in progress.csv policy.bin protocols.csv evaluation.csv hardware.txt ends_by_source.csv; do
   [ -s "$TMP/collected/parking_lot_ipo_s0/$f" ] || fail "collected run lacks $f"
 done
 [ ! -e "$TMP/collected/parking_lot_ipo_s0/checkpoint.bin" ] || fail "the checkpoint was collected"
