@@ -6,9 +6,9 @@
 A burst is a stretch of iterations in which the share of lives that end out of road jumps from
 its usual few per cent: an onset is an iteration after --after env steps (once the policies
 drive) whose out_of_road_rate is at least --onset while the previous one's is below; an onset
-within --merge iterations of the previous one belongs to the same burst. A burst lasts until
-out_of_road_rate is back below --back. The KL beside each onset is the previous row's: that is
-the update whose policy sampled the onset's batch. The lead-up of a burst is the out-of-road
+within --merge iterations of the previous one, or before the burst is over, belongs to the same
+burst. A burst lasts until out_of_road_rate is back below --back. The KL beside each onset is the
+previous row's: that is the update whose policy sampled the onset's batch. The lead-up of a burst is the out-of-road
 share over the run's usual one (its median after --after) in the iterations before its first
 onset; a burst whose previous iteration is within 0.05 of the usual share is a jump, the others
 climb. Where a run has ends_by_source.csv (runs trained after it was added), each burst's first
@@ -64,17 +64,22 @@ def bursts_of(rows, after, onset, merge, back):
     """The run's bursts (each a dict) and the median out-of-road share after `after` env steps."""
     window = [i for i, r in enumerate(rows) if r[0] > after and i > 0]
     baseline = statistics.median(rows[i][1] for i in window) if window else float("nan")
+    def end_of(b):
+        return next((j for j in range(b["last_onset"] + 1, len(rows)) if rows[j][1] < back), None)
+
     out = []
     for i in window:
         if not (rows[i][1] >= onset > rows[i - 1][1]):
             continue
-        if out and i - out[-1]["last_onset"] <= merge:
+        # Close to the last onset, or before the burst is over (the share not yet back below
+        # --back): the same burst.
+        if out and (i - out[-1]["last_onset"] <= merge or end_of(out[-1]) is None or i < end_of(out[-1])):
             out[-1]["last_onset"] = i
             out[-1]["onsets"].append(i)
             continue
         out.append({"first": i, "last_onset": i, "onsets": [i]})
     for b in out:
-        end = next((j for j in range(b["last_onset"] + 1, len(rows)) if rows[j][1] < back), None)
+        end = end_of(b)
         b["iterations"] = (end - b["first"]) if end is not None else None  # None: still on at the end
         b["peak"] = max(rows[j][1] for j in range(b["first"], end if end is not None else len(rows)))
         b["kl_before"] = [rows[j - 1][2] for j in b["onsets"]]
@@ -115,7 +120,7 @@ def main():
             table.append((d.name, bursts, baseline))
     print(f"# Out-of-road bursts in training ({len(runs)} collected runs)\n")
     print(f"After {a.after} env steps; onset: out_of_road_rate >= {a.onset} after an iteration below it; "
-          f"onsets within {a.merge} iterations are one burst; it ends when the rate is below {a.back}.\n")
+          f"onsets within {a.merge} iterations, or before it has ended, are one burst; it ends when the rate is below {a.back}.\n")
     print("| run | usual share (median) | bursts | onsets | peaks | iterations | KL before the onsets |")
     print("|---|---|---|---|---|---|---|")
     for name, bursts, baseline in table:

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # deploy/campaign_bursts.py on a synthetic collected run: onsets only after --after, two onsets
-# close together merged into one burst, a burst's length and peak, the KL of the update before
-# the onset, its lead-up (a jump or a climb), a burst still on at the end, the split by source of
-# a run with ends_by_source.csv, and clear errors for a bad tree or flags.
+# close together or within one burst merged into one burst, a burst's length and peak, the KL of
+# the update before the onset, its lead-up (a jump or a climb), a burst still on at the end, the
+# split by source of a run with ends_by_source.csv, and clear errors for a bad tree or flags.
 set -uo pipefail
 ROOT="${1:?source dir}"
 TMP="$(mktemp -d)"
@@ -31,6 +31,13 @@ echo "$out" | grep -q 'KL before the jumps: 0.0200$' || fail "KL before the jump
 # With --merge 1 the two onsets are two bursts; the first ends at 5, the second at 8 (7's 0.30 is not below --back 0.3).
 out="$(bursts --after 2500 --merge 1 --back 0.3)" || fail "rc $?: $out"
 echo "$out" | grep -qx '| tollgate_copo_s0 | 0.150 | 2 | 2 | 0.50, 0.70 | 1, 2 | 0.0200, 0.0100 |' || fail "--merge 1: $out"
+# Two onsets 5 iterations apart (more than --merge 3) with the share not back below 0.15 in
+# between: one burst, from iteration 4 to 11.
+progress roundabout_ipo_s0 "0.05 0.01" "0.05 0.01" "0.05 0.01" "0.50 0.01" "0.30 0.01" "0.20 0.01" \
+  "0.20 0.01" "0.20 0.01" "0.60 0.01" "0.30 0.01" "0.10 0.01" "0.05 0.01"
+out="$(bursts --after 2500)" || fail "rc $?: $out"
+echo "$out" | grep -qx '| roundabout_ipo_s0 | 0.200 | 1 | 2 | 0.60 | 7 | 0.0100, 0.0100 |' || fail "an onset inside a burst: $out"
+rm -r "$TMP/c/roundabout_ipo_s0"
 # A burst still on at the end, in the run's last 2 %; a run without bursts is counted, not listed.
 progress tollgate_ipo_s0 "0.05 0.01" "0.05 0.01" "0.05 0.01" "0.60 0.03"
 out="$(bursts --after 2500)" || fail "rc $?: $out"
