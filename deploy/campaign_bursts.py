@@ -8,10 +8,10 @@ its usual few per cent: an onset is an iteration after --after env steps (once t
 drive) whose out_of_road_rate is at least --onset while the previous one's is below; an onset
 within --merge iterations of the previous one, or before the burst is over, belongs to the same
 burst. A burst lasts until out_of_road_rate is back below --back. The KL beside each onset is the
-previous row's: that is the update whose policy sampled the onset's batch. The lead-up of a burst is the out-of-road
-share over the run's usual one (its median after --after) in the iterations before its first
-onset; a burst whose previous iteration is within 0.05 of the usual share is a jump, the others
-climb. Where a run has ends_by_source.csv (runs trained after it was added), each burst's first
+previous row's: that is the update whose policy sampled the onset's batch. The lead-up of a burst
+is the out-of-road share over the run's usual one (its median after --after) in the iterations
+before its first onset; a burst whose previous iteration is within 0.05 of the usual share is a
+jump, the others climb. Where a run has ends_by_source.csv (runs trained after it was added), each burst's first
 onset is also split by source, the scene or actor the lives were lived in: the out-of-road share
 of each, and how many are above --back, which tells a burst in every scene at once (the policy)
 from one in a single scene (that scene's state). Prints a per-run table (runs with bursts only)
