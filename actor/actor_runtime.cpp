@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
+#include "actor/link_watch.h"
 #include "actor/run_endpoint.h"
 #include "actor/sampler.h"
 #include "actor/send_credit.h"
@@ -37,24 +39,51 @@ ActorSummary Actor::run() {
   // Listeners before the endpoint: they outlive its node.
   dds::QueueReader<wire::PolicyUpdate> policies(4);
   ActorSummary out;
+  uint64_t& version = out.policy_version;
+  uint64_t& sequence = out.fragments_sent;
   // A restarted actor is a new sender: its sequence numbers start again under a new incarnation.
-  out.incarnation = new_incarnation();
-  RunEndpoint ep(s.dds, s.run_id, digest_, wire::ACTOR, s.actor_id, out.incarnation);
-  ep.node().create_reader(ep.policy_topic(), dds::TopicKind::kLatest, &policies);
-  auto* writer = ep.node().create_writer(ep.fragment_topic(), dds::TopicKind::kStream);
-  PeerMonitor& peers = ep.peers();
-  HeartbeatPublisher& heartbeat = ep.heartbeat();
+  // So is one whose link the learner stopped hearing (actor/link_watch.h): its participant is
+  // rebuilt, and what the old one had not delivered is left behind.
+  std::unique_ptr<RunEndpoint> ep;
+  eprosima::fastdds::dds::DataWriter* writer = nullptr;
+  auto connect = [&] {
+    writer = nullptr;
+    ep.reset();  // the old participant first: its ports go before the new one opens its own
+    out.incarnation = new_incarnation();
+    sequence = 0;
+    ep = std::make_unique<RunEndpoint>(s.dds, s.run_id, digest_, wire::ACTOR, s.actor_id,
+                                       out.incarnation);
+    ep->node().create_reader(ep->policy_topic(), dds::TopicKind::kLatest, &policies);
+    writer = ep->node().create_writer(ep->fragment_topic(), dds::TopicKind::kStream);
+    ep->heartbeat().set_policy_version(version);
+  };
+  connect();
   spdlog::info(
       "actor {} of run {} on domain {}: {} scene(s) in turn, fragments of {} env steps, waiting "
       "for the first policy",
-      s.actor_id, s.run_id, ep.options().domain, sampler.num_envs(), fragment_length);
+      s.actor_id, s.run_id, ep->options().domain, sampler.num_envs(), fragment_length);
 
-  uint64_t& version = out.policy_version;
-  uint64_t& sequence = out.fragments_sent;
   bool have_policy = false, learner_up = false;
   actor::SendCredit credit(double(c_batch) / fragment_length, s.run_ahead);
-  auto actors_alive = [&] { return peers.alive(wire::ACTOR, std::chrono::seconds(3)); };
+  actor::LinkWatch link(s.link_timeout);
+  // Heard: a learner reader matched, and every fragment written so far acknowledged.
+  auto heard = [&] {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    writer->get_publication_matched_status(st);
+    return st.current_count > 0 && writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+                                       0, 0)) == ReturnCode_t::RETCODE_OK;
+  };
+  auto actors_alive = [&] { return ep->peers().alive(wire::ACTOR, std::chrono::seconds(3)); };
   auto may_send = [&] { return credit.may_send(actors_alive()); };
+  auto reconnect = [&] {
+    spdlog::warn(
+        "actor {}: the learner is up but has not heard incarnation {:016x} for {:.0f} s ({} "
+        "fragments sent, not all acknowledged); reconnecting as a new incarnation",
+        s.actor_id, out.incarnation, link.timeout_s(), sequence);
+    connect();
+    link.reconnected(Clock::now());
+    learner_up = false;
+  };
   auto stopping = [&] { return stop_ || stop_requested(); };
   auto last_version_at = Clock::now();
   long bad_policies = 0, uneven_warnings = 0, env_steps = 0;
@@ -99,13 +128,13 @@ ActorSummary Actor::run() {
       have_policy = true;
       if (u->num_agents() > 0 && u->num_agents() != sampler.num_agents())
         sampler.set_num_agents(u->num_agents());
-      heartbeat.set_policy_version(version);
+      ep->heartbeat().set_policy_version(version);
     }
-    if (peers.learner_finished()) {
+    if (ep->peers().learner_finished()) {
       spdlog::info("actor {}: the learner finished the run", s.actor_id);
       break;
     }
-    const bool up = peers.alive(wire::LEARNER, silence) > 0;
+    const bool up = ep->peers().alive(wire::LEARNER, silence) > 0;
     if (up != learner_up) {
       if (up)
         spdlog::info("actor {}: learner up (policy version {})", s.actor_id, version);
@@ -113,6 +142,10 @@ ActorSummary Actor::run() {
         spdlog::info("actor {}: learner silent, pausing", s.actor_id);
       learner_up = up;
       silent_since = Clock::now();
+    }
+    if (link.deaf(Clock::now(), learner_up, heard())) {
+      reconnect();
+      continue;
     }
     if (!learner_up) {
       if (s.learner_timeout > 0 &&
@@ -132,21 +165,28 @@ ActorSummary Actor::run() {
     const auto sample_from = Clock::now();
     sampler.collect_fragment(policy, lcf, b);
     busy_s += std::chrono::duration<double>(Clock::now() - sample_from).count();
-    heartbeat.set_busy_fraction(busy_s /
-                                std::chrono::duration<double>(Clock::now() - start).count());
+    ep->heartbeat().set_busy_fraction(busy_s /
+                                      std::chrono::duration<double>(Clock::now() - start).count());
     wire::TrajectoryFragment f = to_fragment(
         b, {s.run_id, s.actor_id, sequence, version, c.scene.scene, digest_, out.incarnation});
     // Blocks while the DDS history is full of unacknowledged samples (a learner that is slow to
     // take them), not past a stop or its silence.
+    bool deaf = false;
     const bool sent = dds::write_blocking(writer, &f, [&] {
-      return !stopping() && peers.alive(wire::LEARNER, silence) > 0 && !peers.learner_finished();
+      const bool up = ep->peers().alive(wire::LEARNER, silence) > 0;
+      deaf = link.deaf(Clock::now(), up, heard());
+      return !stopping() && up && !ep->peers().learner_finished() && !deaf;
     });
+    if (deaf) {
+      reconnect();
+      continue;
+    }
     if (sent) {
       ++sequence;
       credit.sent();
       env_steps += b.env_steps;
       const double rate = env_steps / std::chrono::duration<double>(Clock::now() - start).count();
-      heartbeat.update([&](wire::Heartbeat& h) {
+      ep->heartbeat().update([&](wire::Heartbeat& h) {
         h.fragments_sent(sequence);
         h.env_steps(static_cast<uint64_t>(env_steps));
         h.env_steps_per_s(rate);

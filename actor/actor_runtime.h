@@ -5,7 +5,8 @@
 // (actor/send_credit.h). When the learner runs synchronously it samples exactly its share of the
 // batch per policy version. It pauses while the learner is silent (a restarted learner is
 // picked up) and returns from run() when the learner announces the end of the run, on stop() or
-// a stop signal, or after the learner timeout.
+// a stop signal, or after the learner timeout. When the learner is up but does not hear it, it
+// rebuilds its participant as a new incarnation (actor/link_watch.h).
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -22,6 +23,9 @@ struct ActorSettings {
   int scenes = 0;              // 0: the config's num_envs
   double learner_timeout = 0;  // seconds without a learner before giving up; 0: never
   double learner_silence = 3.0;
+  // Seconds the learner may be up without hearing this actor before it reconnects as a new
+  // incarnation (actor/link_watch.h); 0: never.
+  double link_timeout = 10.0;
   double run_ahead = 2.0;  // batches (this actor's share) it may be ahead; 0: no bound
   dds::DdsOptions dds;
 };

@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--learner-silence", s.learner_silence,
                  "seconds without a learner heartbeat before pausing")
       ->check(CLI::PositiveNumber);
+  app.add_option("--link-timeout", s.link_timeout,
+                 "seconds the learner may be up without acknowledging this actor's fragments "
+                 "before the actor reconnects as a new incarnation (0: never)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--run-ahead", s.run_ahead,
                  "asynchronous mode: how many batches (this actor's share of them) it may be "
                  "ahead of the learner; bounds staleness and leaves the CPU to the learner "

@@ -33,6 +33,7 @@ add_executable(copo_learner_tests
   eval_protocols_test.cpp
   sampler_test.cpp
   send_credit_test.cpp
+  link_watch_test.cpp
   config_schema_test.cpp
   policy_export_test.cpp
 )
@@ -141,3 +142,6 @@ if(COPO_PYTHON)
   set_tests_properties(python PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;COPO_BUILD_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=1")
 endif()
+# An actor the learner does not hear reconnects as a new incarnation (actor/link_watch.h).
+add_test(NAME link_watch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_watch_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(link_watch PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)

@@ -7,7 +7,8 @@
 #  - no sequence gaps: nothing any incarnation sent between two received fragments was lost;
 #  - each final incarnation's "sent N" equals what the learner received from it;
 #  - training went on through every restart (iterations after the last one);
-#  - /dev/shm holds no Fast DDS file afterwards that it did not hold before.
+#  - /dev/shm holds no Fast DDS file afterwards that it did not hold before;
+#  - the learner and the actors, started together, took different participant ids.
 # Usage: tests/churn_test.sh ROOT BUILD [DURATION_S] [PERIOD_S]
 set -uo pipefail
 ROOT="$1" BUILD="$2" DURATION="${3:-600}" PERIOD="${4:-60}"
@@ -33,6 +34,12 @@ start_actor() {
 }
 for k in 0 1 2; do start_actor $k; done
 train_with_all "$TMP/learner.log" "$TMP/run/progress.csv" 2 0 1 2 || fail "no training with 3 actors"
+# The four processes started together took four participant ids (they all took id 0 before the
+# choice was serialised, shm_space.h, and their ports then went unpaired).
+first_ids=$(for f in learner actor0 actor1 actor2; do
+  sed -n 's/.*DDS: participant id \([0-9-]*\) on domain.*/\1/p' "$TMP/$f.log" | head -1
+done | tr '\n' ' ')
+[ "$(echo $first_ids | tr ' ' '\n' | sort -u | wc -l)" = 4 ] || fail "participant ids not distinct: $first_ids"
 begin=$(date +%s) restarts=0
 while [ $(($(date +%s) - begin + PERIOD)) -le "$DURATION" ]; do
   sleep "$PERIOD"

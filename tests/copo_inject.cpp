@@ -7,6 +7,8 @@
 // `--probe SECONDS` instead tests what a peer can reach under DDS Security: for that long it
 // listens for policies and offers well-formed fragments (and with `--forge-policy` forged
 // policies), then prints what matched and what arrived.
+// `--deaf-learner SECONDS` instead plays a learner that actors cannot reach: for that long it
+// sends learner heartbeats and a valid policy, and reads no fragment (actor/link_watch.h).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "actor/experiment_config.h"
 #include "actor/heartbeat.h"
 #include "actor/rollout.h"
+#include "actor/run_endpoint.h"
 #include "actor/wire_format.h"
 #include "common/dds/dds_flags.h"
 #include "common/dds/topics.h"
@@ -40,6 +43,10 @@ int main(int argc, char** argv) {
   app.add_option("--probe", probe_seconds, "probe for this many seconds instead of forging")
       ->check(CLI::Range(0.1, 600.0));
   app.add_flag("--forge-policy", forge_policy, "with --probe: also publish forged policies");
+  double deaf_seconds = 0;
+  app.add_option("--deaf-learner", deaf_seconds,
+                 "play, for this many seconds, a learner that hears no actor instead of forging")
+      ->check(CLI::Range(0.1, 600.0));
   app.add_option("--secure-role", secure_role, "the identity used under --secure");
   copo::dds::add_dds_flags(app, dds);
   CLI11_PARSE(app, argc, argv);
@@ -61,6 +68,26 @@ int main(int argc, char** argv) {
     copo::learner::Batch b;
     collector.collect(policy, lcf, b);
 
+    if (deaf_seconds > 0) {
+      // Heartbeats as the learner, the policy every 0.2 s, and no fragment reader.
+      copo::learner::RunEndpoint ep(o, run_id, digest, copo::wire::LEARNER, 0, 0xDEAFULL);
+      using eprosima::fastdds::dds::TypeSupport;
+      auto* policy_writer =
+          ep.node().create_writer(ep.policy_topic(), copo::dds::TopicKind::kLatest);
+      copo::wire::PolicyUpdate u =
+          copo::learner::to_policy_update(policy, lcf, 1, run_id, -1, c.scene.num_agents, digest);
+      long written = 0;
+      const auto end = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(deaf_seconds));
+      while (std::chrono::steady_clock::now() < end) {
+        ep.heartbeat().set_policy_version(1);
+        if (policy_writer->write(&u)) ++written;
+        std::this_thread::sleep_for(200ms);
+      }
+      std::printf("{\"policies_written\": %ld}\n", written);
+      return 0;
+    }
     copo::dds::QueueReader<copo::wire::PolicyUpdate> policies(4);
     copo::dds::DdsNode node(o);
     using eprosima::fastdds::dds::TypeSupport;

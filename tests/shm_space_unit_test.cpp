@@ -4,9 +4,12 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <utime.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -122,6 +125,44 @@ TEST(ShmSpace, PortsOfOneDomainOnly) {
   EXPECT_FALSE(d.has("fastrtps_port7661"));
   EXPECT_FALSE(d.has("fastrtps_port7661_sl"));
   EXPECT_TRUE(d.has("fastrtps_portx"));
+}
+
+// One process at a time chooses its participant id: the lock excludes a second holder (in this
+// process or another), is released with its holder, even one killed with -9, and makes no file.
+TEST(ShmSpace, TheDirectoryLockExcludesAndDiesWithItsHolder) {
+  TempDir d;
+  {
+    ShmDirLock first(d.path.string());
+    ASSERT_TRUE(first.held());
+    const auto t0 = std::chrono::steady_clock::now();
+    ShmDirLock second(d.path.string(), 0.2);
+    EXPECT_FALSE(second.held());
+    EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(ShmDirLock(d.path.string(), 0.0).held());
+  EXPECT_TRUE(fs::is_empty(d.path));
+  EXPECT_FALSE(ShmDirLock("/nonexistent/shm", 0.0).held());
+
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ShmDirLock held(d.path.string());
+    const char c = held.held() ? 'y' : 'n';
+    (void)!::write(ready[1], &c, 1);
+    ::pause();
+    ::_exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  EXPECT_EQ(c, 'y');
+  EXPECT_FALSE(ShmDirLock(d.path.string(), 0.1).held());  // the child holds it
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_TRUE(ShmDirLock(d.path.string(), 1.0).held());
+  ::close(ready[0]);
+  ::close(ready[1]);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <memory>
 #include <thread>
 
 #include "common/dds/shm_space.h"
@@ -279,7 +280,15 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
     builtin.initialPeersList.push_back(loc);
   }
   if (!o.secure_dir.empty()) add_security(o.secure_dir, o.secure_role, pqos);
+  // Held from the choice of the id until the participant's ports (and their files) exist, so
+  // that a process starting beside this one sees them (shm_space.h).
+  std::unique_ptr<ShmDirLock> host_lock;
   if (pqos.wire_protocol().participant_id < 0) {
+    host_lock = std::make_unique<ShmDirLock>();
+    if (!host_lock->held() && ::access("/dev/shm", F_OK) == 0)
+      spdlog::warn(
+          "DDS: another process has held the lock on /dev/shm for 10 s; choosing the participant "
+          "id without it (a process starting at the same time may take the same one)");
     std::lock_guard<std::mutex> lock(ids_mu());
     const int id = first_unused_participant_id(o.domain, 64, "/dev/shm/fastrtps_", ids_in_use());
     if (id < 0)
@@ -292,6 +301,7 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
     if (id >= 0) ids_in_use().insert(id);  // reserved now: another thread may be creating one
   }
   participant_ = factory->create_participant(o.domain, pqos);
+  host_lock.reset();
   participant_id_ = pqos.wire_protocol().participant_id;
   if (!participant_) {
     std::lock_guard<std::mutex> lock(ids_mu());
@@ -302,7 +312,7 @@ DdsNode::DdsNode(const DdsOptions& o) : options_(o) {
                         : " with the security material in " + o.secure_dir + " (role " +
                               o.secure_role + "; see the Fast DDS error above)"));
   }
-  spdlog::debug("DDS: participant id {} on domain {}", participant_id_, o.domain);
+  spdlog::info("DDS: participant id {} on domain {}", participant_id_, o.domain);
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
   if (!o.partition.empty()) {

@@ -8,8 +8,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <set>
+#include <thread>
 #include <vector>
 
 namespace copo::dds {
@@ -126,6 +128,21 @@ ShmChoice choose_shm_segment(const std::string& dir, uint32_t wanted, uint32_t f
     c.reason = dir + " has " + std::to_string(c.free_bytes >> 20) + " MB free of " +
                std::to_string(c.total_bytes >> 20) + " MB";
   return c;
+}
+
+ShmDirLock::ShmDirLock(const std::string& dir, double timeout_s) {
+  fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) return;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!(held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+}
+
+ShmDirLock::~ShmDirLock() {
+  if (fd_ < 0) return;
+  if (held_) ::flock(fd_, LOCK_UN);
+  ::close(fd_);
 }
 
 }  // namespace copo::dds

@@ -39,4 +39,24 @@ struct ShmChoice {
 ShmChoice choose_shm_segment(const std::string& dir = "/dev/shm", uint32_t wanted = 64u << 20,
                              uint32_t floor = 4u << 20);
 
+// Held by a process while it chooses its participant id and creates its participant. The id is
+// chosen by which ports have files in /dev/shm (first_unused_participant_id), and those files
+// appear only once the participant has opened its ports: processes started together all chose
+// id 0 (a churn test's learner and three actors, within 20 ms), and Fast DDS then moved each
+// one's ports up one at a time, no longer in pairs. An flock on the directory itself: no file
+// is made, and the kernel drops the lock of a process that dies. After `timeout_s` it gives up
+// (held() is false) rather than wait forever behind a stopped process.
+class ShmDirLock {
+ public:
+  explicit ShmDirLock(const std::string& dir = "/dev/shm", double timeout_s = 10.0);
+  ~ShmDirLock();
+  ShmDirLock(const ShmDirLock&) = delete;
+  ShmDirLock& operator=(const ShmDirLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_ = -1;
+  bool held_ = false;
+};
+
 }  // namespace copo::dds
