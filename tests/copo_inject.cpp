@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     if (deaf_seconds > 0) {
       // Heartbeats as the learner, the policy every 0.2 s, and no fragment reader.
       copo::learner::RunEndpoint ep(o, run_id, digest, copo::wire::LEARNER, 0, 0xDEAFULL);
-      using eprosima::fastdds::dds::TypeSupport;
+      ep.heartbeat().set_policy_version(1);
       auto* policy_writer =
           ep.node().create_writer(ep.policy_topic(), copo::dds::TopicKind::kLatest);
       copo::wire::PolicyUpdate u =
@@ -81,7 +81,6 @@ int main(int argc, char** argv) {
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(deaf_seconds));
       while (std::chrono::steady_clock::now() < end) {
-        ep.heartbeat().set_policy_version(1);
         if (policy_writer->write(&u)) ++written;
         std::this_thread::sleep_for(200ms);
       }
