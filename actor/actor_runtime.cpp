@@ -66,8 +66,8 @@ ActorSummary Actor::run() {
   bool have_policy = false, learner_up = false;
   actor::SendCredit credit(double(c_batch) / fragment_length, s.run_ahead);
   actor::LinkWatch link(s.link_timeout);
-  // Heard: a learner reader matched, and every fragment written so far acknowledged. Asked only
-  // while the watch is on and the learner up (it takes the writer's lock).
+  // Heard: a learner reader matched, and every fragment written so far acknowledged. The watch
+  // asks only while it is on and the learner up (asking takes the writer's lock).
   auto heard = [&] {
     eprosima::fastdds::dds::PublicationMatchedStatus st;
     writer->get_publication_matched_status(st);
@@ -144,7 +144,7 @@ ActorSummary Actor::run() {
       learner_up = up;
       silent_since = Clock::now();
     }
-    if (link.deaf(Clock::now(), learner_up, s.link_timeout > 0 && learner_up && heard())) {
+    if (link.deaf(Clock::now(), learner_up, heard)) {
       reconnect();
       continue;
     }
@@ -175,7 +175,7 @@ ActorSummary Actor::run() {
     bool deaf = false;
     const bool sent = dds::write_blocking(writer, &f, [&] {
       const bool up = ep->peers().alive(wire::LEARNER, silence) > 0;
-      deaf = link.deaf(Clock::now(), up, s.link_timeout > 0 && up && heard());
+      deaf = link.deaf(Clock::now(), up, heard);
       return !stopping() && up && !ep->peers().learner_finished() && !deaf;
     });
     if (deaf) {

@@ -22,12 +22,15 @@ class LinkWatch {
   explicit LinkWatch(double timeout_s, Clock::time_point now = Clock::now())
       : base_(timeout_s), timeout_(timeout_s), since_(now) {}
 
-  // learner_up: its heartbeats arrive; heard: a learner reader is matched and every fragment
-  // written so far is acknowledged. Returns whether the link has been deaf for the timeout.
-  bool deaf(Clock::time_point now, bool learner_up, bool heard) {
+  // learner_up: its heartbeats arrive; heard(): a learner reader is matched and every fragment
+  // written so far is acknowledged. heard is asked only while the watch is on and the learner up,
+  // since asking takes the writer's lock. Returns whether the link has been deaf for the timeout.
+  template <class Heard>
+  bool deaf(Clock::time_point now, bool learner_up, Heard&& heard) {
     if (base_ <= 0) return false;
-    if (!learner_up || heard) {
-      if (heard) timeout_ = base_;
+    const bool is_heard = learner_up && heard();
+    if (!learner_up || is_heard) {
+      if (is_heard) timeout_ = base_;
       since_ = now;
       return false;
     }
