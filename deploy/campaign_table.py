@@ -35,7 +35,9 @@ PUBLISHED = {
 PROTOCOLS = ["final", "last3", "authors"]
 # CoPO against the IPO trained with the same preset and scene rules.
 PAIRS = [("copo", "ipo", "paper"), ("copo_authors_code", "ipo_authors_code", "authors-code"),
-         ("copo_metadrive_rules", "ipo_metadrive_rules", "paper, MetaDrive's Tollgate rules")]
+         ("copo_metadrive_rules", "ipo_metadrive_rules", "paper, MetaDrive's Tollgate rules"),
+         # The radius-only variant has no IPO of its own: IPO has no neighbourhood to widen.
+         ("copo_radius40", "ipo", "paper, CoPO's radius 40 m")]
 
 
 def read_csv(path):
@@ -239,7 +241,7 @@ END = "<!-- campaign tables: end -->"
 def readme_section(root, readme, tables, runs, command):
     rel = os.path.relpath(root, readme.parent)  # links are relative to the Markdown file
     lines = [BEGIN, "## The 1 M-step campaign (issue 17)", "",
-             f"The runs collected in `{root}` ({len(runs)} so far): the same tables as its "
+             f"The runs collected in `{root}` ({len(runs)} runs): the same tables as its "
              f"`tables.md`, put here by `{command}`. The plan, the protocols and the differences "
              f"from the paper are in its `README.md`. The sections after this one are the earlier "
              f"runs of `deploy/report.sh` (1-3 seeds).", ""]
