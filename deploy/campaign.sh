@@ -44,6 +44,9 @@ STEPS=1000000 SNAPSHOT=16000  # the authors' checkpoint interval: 10 iterations 
 # control left IPO where the paper preset has it while CoPO gained 0.08). The Roundabout's
 # copo_radius40 comes last: its authors-code CoPO drove slower than the paper one without
 # crashing less, and this tells the radius from the preset's other two differences there.
+# The last two lines take the claim on the two proven scenes to 8 seeds against 8: the 40 m
+# CoPO's seeds 4-7, seed by seed on both scenes, then the Roundabout's authors-code IPO control.
+# A line's scenes may be a comma list too (seed by seed, its scenes side by side).
 PLAN="
 intersection copo,ipo 5 6 7
 intersection copo_authors_code 0 1 2 3
@@ -60,14 +63,18 @@ intersection ccppo 0 1
 tollgate copo_metadrive_rules,ipo_metadrive_rules 0 1
 roundabout copo_radius40 0 1 2 3
 intersection copo,ipo 0 1 2 3 4
+intersection,roundabout copo_radius40 4 5 6 7
+roundabout ipo_authors_code 0 1 2 3
 "
 
 # The runs in plan order, one "scene algo seed" per line.
 runs() {
-  echo "$PLAN" | while read -r scene algos seeds; do
-    [ -n "$scene" ] || continue
+  echo "$PLAN" | while read -r scenes algos seeds; do
+    [ -n "$scenes" ] || continue
     for seed in $seeds; do
-      for algo in ${algos//,/ }; do echo "$scene $algo $seed"; done
+      for scene in ${scenes//,/ }; do
+        for algo in ${algos//,/ }; do echo "$scene $algo $seed"; done
+      done
     done
   done
 }

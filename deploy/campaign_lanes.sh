@@ -60,6 +60,8 @@ freeze() {
   cp "$BUILD/CMakeCache.txt" "$stage/build/" 2> /dev/null || true
   cp -r "$ROOT/deploy" "$stage/root/"
   echo "$(date -u +%FT%TZ) from $(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo '?')" > "$stage/frozen_at"
+  # For hardware.txt (collect_run.sh): the commit, marked when the tree had uncommitted changes.
+  echo "$(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)$(git -C "$ROOT" diff --quiet HEAD 2> /dev/null || echo '-dirty')" > "$stage/build/build_commit"
   if [ -d "$FREEZE" ]; then  # a refreeze keeps the lanes' logs
     cp "$FREEZE"/lane*.log "$stage/" 2> /dev/null || true
     rm -rf "$FREEZE"

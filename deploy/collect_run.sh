@@ -41,6 +41,15 @@ export OMP_NUM_THREADS=1
   echo "cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1)"
   echo "cores: $(nproc --all) (the run: OMP_NUM_THREADS=${OMP_NUM_THREADS:-unset})"
   echo "build: $(grep -m1 '^CMAKE_BUILD_TYPE' "$BUILD/CMakeCache.txt" 2>/dev/null | cut -d= -f2) native=$(grep -m1 '^COPO_NATIVE' "$BUILD/CMakeCache.txt" 2>/dev/null | cut -d= -f2)"
+  # The commit the binaries were built from: a frozen build records it (campaign_lanes.sh);
+  # otherwise the tree's, marked when it has uncommitted changes.
+  if [ -f "$BUILD/build_commit" ]; then
+    echo "commit: $(cat "$BUILD/build_commit")"
+  else
+    echo "commit: $(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)$(git -C "$ROOT" diff --quiet HEAD 2> /dev/null || echo '-dirty')"
+  fi
+  # The learner's matmul backend and precision as the run resolved it (its train.log).
+  echo "precision: $(grep -ho 'learner matmuls: .*' "$RUN/train.log" 2> /dev/null | tail -1 | sed 's/^learner matmuls: //' || true)"
   echo "env_steps: $(csv_last "$RUN/progress.csv" env_steps)"
   echo "env_steps_per_s_last_segment: $(csv_last "$RUN/progress.csv" env_steps_per_s)"
   echo "collected: $(date -u +%FT%TZ)"
