@@ -116,6 +116,13 @@ TrainConfig from_saved_proto(const proto::Experiment& saved) {
   if (!e.has_lcf_gradient()) e.set_lcf_gradient("product_of_means");
   if (!e.has_neighbourhood()) e.set_neighbourhood("acted");
   if (!e.scene().has_respawn_rule()) e.mutable_scene()->set_respawn_rule("fill_in_order");
+  // Trained before the scenes followed MetaDrive 0.2.5 in these (tests/fidelity).
+  proto::SceneSection& scene = *e.mutable_scene();
+  if (!scene.has_spawn_at_rest()) scene.set_spawn_at_rest(true);
+  if (!scene.has_lidar_sees_every_height()) scene.set_lidar_sees_every_height(true);
+  if (!scene.has_detectors_start_ahead()) scene.set_detectors_start_ahead(true);
+  if (!scene.has_spawn_slots_from_road_start()) scene.set_spawn_slots_from_road_start(true);
+  if (!scene.has_uniform_vehicles()) scene.set_uniform_vehicles(true);
   if (!e.has_num_envs()) e.set_num_envs(1);
   if (!e.has_fragment_length()) e.set_fragment_length(0);
   return from_proto(e);

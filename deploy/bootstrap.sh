@@ -14,6 +14,7 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler  # experiment configs and checkpoints
   libfastrtps-dev fastddsgen fastdds-tools  # DDS transport between actors and the learner
   libgtest-dev libbenchmark-dev   # tests and benchmarks
+  zlib1g-dev                      # copo_replay: gzipped MetaDrive traces (tests/fidelity)
   ffmpeg                          # copo_render --video: encodes the frames into an MP4
   iproute2                        # tests/multihost_test.sh: network namespaces as hosts
   clang libclang-rt-14-dev        # deploy/fuzz.sh: libFuzzer targets (tests/fuzz)

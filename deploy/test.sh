@@ -5,6 +5,6 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 bash "$ROOT/deploy/build.sh"
 cd "$BUILD"
-ctest --output-on-failure -j"$(nproc)" -LE long
+ctest --output-on-failure -j"$(nproc)" -LE "long|fidelity_gap"
 # Then a short fuzzing run of every libFuzzer target from the committed corpus (clang build).
 bash "$ROOT/deploy/fuzz.sh" --seconds 15

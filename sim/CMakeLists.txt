@@ -27,3 +27,4 @@ add_library(copo_sim INTERFACE)
 target_link_libraries(copo_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,copo_scenes>" copo_sim_core)
 
 add_subdirectory(render)
+add_subdirectory(replay)

@@ -50,6 +50,8 @@ struct AgentState {
   bool on_route = true;
 
   double x = 0, y = 0, heading = 0, speed_kmh = 0, steering = 0;
+  double z = 0;  // height of the chassis floor (a placed vehicle falls onto its wheels)
+  double engine_force = 0, brake_force = 0;  // this vehicle's, per wheel (VehicleParams)
   double last_x = 0, last_y = 0, last_heading = 0;
   float last_action[2] = {0.0f, 0.0f};
   float action_before_last[2] = {0.0f, 0.0f};  // MetaDrive's observation reads this one

@@ -4,6 +4,8 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace copo::sim {
@@ -49,6 +51,10 @@ struct PhysicsWorld::Impl {
   std::vector<Vehicle> vehicles;
   std::vector<std::unique_ptr<btBoxShape>> static_shapes;
   std::vector<std::unique_ptr<btRigidBody>> static_bodies;
+  // The ground as a body too, not only for the wheels' rays: a vehicle placed above its rest
+  // height (VehicleParams::spawn_height) lands on it and bounces, as in the reference simulator.
+  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
+  std::unique_ptr<btRigidBody> ground;
   std::vector<int> free_handles;  // LIFO so that handle reuse is deterministic
   int live = 0;
 
@@ -68,10 +74,19 @@ struct PhysicsWorld::Impl {
     tuning.m_maxSuspensionTravelCm = p.suspension_travel_cm;
     tuning.m_frictionSlip = p.friction_slip;
     tuning.m_maxSuspensionForce = p.max_suspension_force;
+    if (p.spawn_height >= 0) {
+      btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, &ground_shape);
+      info.m_friction = p.ground_friction;
+      ground = std::make_unique<btRigidBody>(info);
+      ground->setUserIndex(kGroundIndex);
+      world.addRigidBody(ground.get());
+    }
   }
+  static constexpr int kGroundIndex = std::numeric_limits<int>::min();
   ~Impl() {
     for (Vehicle& v : vehicles) release(v);
     for (auto& b : static_bodies) world.removeRigidBody(b.get());
+    if (ground) world.removeRigidBody(ground.get());
   }
   void release(Vehicle& v) {
     if (!v.in_use) return;
@@ -110,7 +125,9 @@ int PhysicsWorld::add_vehicle(double x, double y, double heading, double speed) 
   }
   // Rest height: each wheel carries a quarter of the weight, stiffness is per unit mass.
   const double compression = p.gravity / (4.0 * p.suspension_stiffness);
-  const double z = p.suspension_rest - compression + p.wheel_radius - p.wheel_height;
+  const double z = p.spawn_height >= 0
+                       ? p.spawn_height
+                       : p.suspension_rest - compression + p.wheel_radius - p.wheel_height;
   btTransform t;
   t.setIdentity();
   t.setOrigin(btVector3(x, y, z));
@@ -211,6 +228,10 @@ void PhysicsWorld::substep(double dt) {
   const int n = m.dispatcher.getNumManifolds();
   for (int i = 0; i < n; ++i) {
     const btPersistentManifold* mf = m.dispatcher.getManifoldByIndexInternal(i);
+    // Touching the ground is no crash.
+    if (mf->getBody0()->getUserIndex() == Impl::kGroundIndex ||
+        mf->getBody1()->getUserIndex() == Impl::kGroundIndex)
+      continue;
     bool touching = false;
     for (int c = 0; c < mf->getNumContacts() && !touching; ++c)
       touching = mf->getContactPoint(c).getDistance() <= btScalar(0);

@@ -40,14 +40,17 @@ void RoadNetwork::finalize() {
     const Road& r = roads_[rid];
     for (int li = 0; li < static_cast<int>(r.lanes.size()); ++li) {
       if (r.single_spawn_slot) {
-        slots_.push_back({rid, li, 0, 0.5 * kSlotSpacing});
+        legacy_slots_.push_back({rid, li, 0, 0.5 * kSlotSpacing});
+        slots_.push_back({rid, li, 0, r.spawn_from + 0.5 * kSlotSpacing});
         continue;
       }
+      // As many slots as the whole road's length gives; shifted by spawn_from (MetaDrive's).
       const double usable = r.lanes[li].length() - kSpawnMargin;
       for (int j = 0;; ++j) {
         const double s = 0.5 * kSlotSpacing + kSlotSpacing * j;
         if (s + 0.5 * kSlotSpacing > usable + 1e-9) break;
-        slots_.push_back({rid, li, j, s});
+        legacy_slots_.push_back({rid, li, j, s});
+        slots_.push_back({rid, li, j, r.spawn_from + s});
       }
     }
   }

@@ -24,6 +24,9 @@ struct Road {
   int arm = -1;                    // index of the arm an entry/exit road belongs to
   bool fan = false;                // lanes converge or diverge (widening / narrowing sections)
   bool single_spawn_slot = false;  // one slot at s = 4 whatever the length (Parking Lot)
+  // Where the spawn slots begin along the road: MetaDrive's first road of every scene is a 10 m
+  // lead-in road before its spawn road, so the slots of ours that stands for both start 10 m in.
+  double spawn_from = 0.0;
   // A scene-defined area the road belongs to, for the scene's rules (sim/scene_rules.h): a
   // parking space's index, the toll block. -1: none.
   int zone = -1;
@@ -86,6 +89,10 @@ class RoadNetwork {
   std::span<const int> spawn_roads() const { return spawn_roads_; }
   std::span<const int> destination_roads() const { return destination_roads_; }
   std::span<const SpawnSlot> spawn_slots() const { return slots_; }
+  // The slots as this project placed them before (spawn_from ignored), for old checkpoints.
+  std::span<const SpawnSlot> spawn_slots(bool from_road_start) const {
+    return from_road_start ? legacy_slots_ : slots_;
+  }
   int spawn_capacity() const { return static_cast<int>(slots_.size()); }
   // The roads into zones 0, 1, ... (Parking Lot: its spaces); zero where no road enters one.
   int num_zone_entries() const { return static_cast<int>(zone_entries_.size()); }
@@ -115,6 +122,7 @@ class RoadNetwork {
   std::vector<int> spawn_roads_;
   std::vector<int> destination_roads_;
   std::vector<SpawnSlot> slots_;
+  std::vector<SpawnSlot> legacy_slots_;
   std::vector<std::vector<int>> routes_;
   std::vector<std::vector<int>> reachable_;
   std::vector<int> zone_entries_;

@@ -9,6 +9,7 @@
 
 #include "sim/geometry.h"
 #include "sim/radius_query.h"
+#include "sim/vehicle_control.h"
 
 namespace copo::sim {
 
@@ -93,6 +94,7 @@ void Scene::clear_world() {
   physics_.reset();
   VehicleParams params;
   params.allow_reverse = spec_.allow_reverse;
+  if (config_.spawn_at_rest) params.spawn_height = -1.0;
   physics_ = std::make_unique<PhysicsWorld>(params);
   rules_->reset(*network_);
   for (const StaticBox& b : spec_.static_boxes)
@@ -111,7 +113,7 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
   rng_.reseed(seed);
   result_agent_index_.clear();
   if (spawns.empty()) {
-    const auto slots = network_->spawn_slots();
+    const auto slots = network_->spawn_slots(config_.spawn_slots_from_road_start);
     std::vector<int> order(slots.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     for (int k = 0; k < config_.num_agents; ++k) {
@@ -131,22 +133,33 @@ const StepResult& Scene::reset(uint64_t seed, std::span<const ManualSpawn> spawn
                                network_->road(slot.road).name);
     }
   } else {
-    for (const ManualSpawn& m : spawns) {
-      if (m.road < 0 || m.road >= network_->num_roads())
-        throw std::invalid_argument("ManualSpawn.road " + std::to_string(m.road) +
-                                    " does not exist");
-      if (m.lane < 0 || m.lane >= static_cast<int>(network_->road(m.road).lanes.size()))
-        throw std::invalid_argument("ManualSpawn.lane " + std::to_string(m.lane) +
-                                    " does not exist");
-      if (!spawn(m.road, m.lane, m.s, m.l, m.heading_offset, m.speed, m.destination))
-        throw std::invalid_argument("ManualSpawn on road " + network_->road(m.road).name +
-                                    ": no free destination");
-    }
+    for (const ManualSpawn& m : spawns) spawn_manual(m);
   }
   for (size_t i = 0; i < agents_.size(); ++i)
     if (!agents_[i].rule_based) result_agent_index_.push_back(static_cast<int>(i));
   finish_result();
   return result_;
+}
+
+AgentState& Scene::spawn_manual(const ManualSpawn& m) {
+  if (m.road < 0 || m.road >= network_->num_roads())
+    throw std::invalid_argument("ManualSpawn.road " + std::to_string(m.road) + " does not exist");
+  if (m.lane < 0 || m.lane >= static_cast<int>(network_->road(m.road).lanes.size()))
+    throw std::invalid_argument("ManualSpawn.lane " + std::to_string(m.lane) + " does not exist");
+  AgentState* a = spawn(m.road, m.lane, m.s, m.l, m.heading_offset, m.speed, m.destination,
+                        m.engine_force, m.brake_force);
+  if (!a)
+    throw std::invalid_argument("ManualSpawn on road " + network_->road(m.road).name +
+                                ": no free destination");
+  return *a;
+}
+
+AgentId Scene::place(const ManualSpawn& m) {
+  if (!physics_) throw std::logic_error("Scene::place before reset()");
+  const AgentState& a = spawn_manual(m);
+  // Seen by the other agents' sensors from now on, as a respawn is.
+  build_obstacles();
+  return a.id;
 }
 
 int Scene::choose_destination(int road) {
@@ -156,7 +169,7 @@ int Scene::choose_destination(int road) {
 }
 
 AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_offset,
-                         double speed, int destination) {
+                         double speed, int destination, double engine_force, double brake_force) {
   const RoadNetwork& net = *network_;
   const Lane& ln = net.road(road).lanes[lane];
   const Vec2 p = ln.position(s, l);
@@ -171,6 +184,7 @@ AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_
   AgentState a;
   a.id = next_id_++;
   a.vehicle = physics_->add_vehicle(p.x, p.y, h, speed);
+  a.z = physics_->state(a.vehicle).z;
   a.route = &route;
   a.road = road;
   a.lane = lane;
@@ -182,6 +196,18 @@ AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_
   a.spawned_now = true;
   for (int r : route) a.route_length += net.road(r).lanes[0].length();
   a.destination = destination;
+  const VehicleParams& vp = physics_->params();
+  if (engine_force > 0 && brake_force > 0) {
+    a.engine_force = engine_force;
+    a.brake_force = brake_force;
+  } else if (config_.uniform_vehicles) {
+    a.engine_force = vp.engine_force;
+    a.brake_force = vp.brake_force;
+  } else {
+    const double u = rng_.uniform();
+    a.engine_force = vp.engine_force_min + vp.force_spread * u;
+    a.brake_force = vp.brake_force_min + vp.force_spread * u;
+  }
   // Mixed populations: this fraction of new vehicles is driven by the rule-based driver.
   if (config_.idm_fraction > 0.0) a.rule_based = rng_.uniform() < config_.idm_fraction;
   ++counts_[a.rule_based].spawned;
@@ -189,32 +215,6 @@ AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_
   id_to_index_.push_back(static_cast<int>(agents_.size()) - 1);
   return &agents_.back();
 }
-
-namespace {
-
-VehicleControl control_for(const Action& act, double speed_kmh, const VehicleParams& p) {
-  VehicleControl c;
-  c.steering_rad = act.steering * p.max_steer_deg * kDegToRad;
-  if (act.throttle >= 0.0f) {
-    c.engine_force = speed_kmh < p.max_speed_kmh ? p.engine_force * act.throttle : 0.0;
-    c.brake = p.idle_brake;
-  } else if (p.allow_reverse) {
-    c.engine_force = p.engine_force * act.throttle;
-    c.brake = 0.0;
-  } else {
-    c.engine_force = 0.0;
-    c.brake = p.brake_force * -act.throttle;
-  }
-  return c;
-}
-
-Action clipped(Action a) {
-  // NaN actions become 0 rather than poisoning the physics.
-  auto clip = [](float v) { return std::isfinite(v) ? std::clamp(v, -1.0f, 1.0f) : 0.0f; };
-  return {clip(a.steering), clip(a.throttle)};
-}
-
-}  // namespace
 
 void Scene::apply_actions(std::span<const AgentAction> actions) {
   pending_.assign(agents_.size(), Action{});
@@ -244,7 +244,8 @@ void Scene::apply_actions(std::span<const AgentAction> actions) {
     a.action_before_last[1] = a.last_action[1];
     a.last_action[0] = act.steering;
     a.last_action[1] = act.throttle;
-    physics_->set_control(a.vehicle, control_for(act, a.speed_kmh, physics_->params()));
+    physics_->set_control(a.vehicle, control_for(act, a.speed_kmh, physics_->params(),
+                                                 a.engine_force, a.brake_force));
   }
 }
 
@@ -307,6 +308,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
     a.heading = s.heading;
     a.speed_kmh = s.speed * 3.6;
     a.steering = s.steering;
+    a.z = s.z;
     ++a.age;
     update_localization(a);
     compute_reward_and_termination(a);
@@ -496,14 +498,14 @@ void Scene::respawn() {
   if (respawn_one_random_) {
     if (in_world >= config_.num_agents) return;
     free_slots_.clear();
-    for (const SpawnSlot& slot : network_->spawn_slots())
+    for (const SpawnSlot& slot : network_->spawn_slots(config_.spawn_slots_from_road_start))
       if (spawnable(slot)) free_slots_.push_back(&slot);
     if (free_slots_.empty()) return;
     const SpawnSlot& slot = *free_slots_[rng_.uniform_int(free_slots_.size())];
     if (spawn(slot.road, slot.lane, slot.s, 0.0, 0.0, 0.0, -1)) adopt_respawned(slot.road);
     return;
   }
-  for (const SpawnSlot& slot : network_->spawn_slots()) {
+  for (const SpawnSlot& slot : network_->spawn_slots(config_.spawn_slots_from_road_start)) {
     if (in_world >= config_.num_agents) return;
     if (!spawnable(slot)) continue;
     const double ds = rng_.uniform(-1.0, 1.0);
@@ -514,6 +516,10 @@ void Scene::respawn() {
   }
 }
 
+namespace {
+constexpr double kLidarHeight = 1.2;  // MetaDrive's Lidar.DEFAULT_HEIGHT
+}  // namespace
+
 void Scene::build_obstacles() {
   // Static boxes (booths) first, then every vehicle body.
   obstacles_.assign(static_obstacles_.begin(), static_obstacles_.end());
@@ -522,6 +528,11 @@ void Scene::build_obstacles() {
   for (size_t i = 0; i < agents_.size(); ++i) {
     const AgentState& a = agents_[i];
     if (a.phase == AgentPhase::kGone) continue;
+    // MetaDrive's lidar is a ray test in a plane 1.2 m above the ground: a vehicle still
+    // falling after its placement is above it.
+    if (!config_.lidar_sees_every_height &&
+        (a.z > kLidarHeight || a.z + p.chassis_height < kLidarHeight))
+      continue;
     obstacle_of_agent_[i] = static_cast<int>(obstacles_.size());
     obstacles_.push_back(Obstacle::box(a.x, a.y, a.heading, p.chassis_length, p.chassis_width));
   }
@@ -592,7 +603,7 @@ void Scene::vehicles(std::vector<VehicleView>& out) const {
   for (const AgentState& a : agents_) {
     if (a.phase == AgentPhase::kGone) continue;
     out.push_back({a.id, a.x, a.y, a.heading, p.chassis_length, p.chassis_width, a.speed_kmh,
-                   a.phase == AgentPhase::kObstacle, a.termination, a.rule_based});
+                   a.phase == AgentPhase::kObstacle, a.termination, a.rule_based, a.z});
   }
 }
 

@@ -58,6 +58,7 @@ struct ManualSpawn {
   double heading_offset = 0.0;
   double speed = 0.0;  // m/s
   int destination = -1;
+  double engine_force = 0, brake_force = 0;  // per wheel; 0: as the scene draws them
 };
 
 struct VehicleView {
@@ -66,6 +67,7 @@ struct VehicleView {
   bool obstacle;  // crashed or out of road, waiting for removal
   Termination termination;
   bool rule_based = false;  // driven by the scene's rule-based driver, not a learning agent
+  double z = 0;             // height of the chassis floor (still falling after a placement)
 };
 
 // Per-episode tallies of one population (learning agents, or rule-based vehicles).
@@ -92,6 +94,10 @@ class Scene {
   const StepResult& reset(uint64_t seed);
   // Reset with hand-placed agents instead of random spawns (respawn still follows config).
   const StepResult& reset(uint64_t seed, std::span<const ManualSpawn> spawns);
+  // Places one more agent by hand between steps, as a respawn would (replaying a recorded
+  // trace's respawns, with config.respawn off); it acts from the next step on. Returns its id;
+  // throws std::invalid_argument as reset(seed, spawns) does for a bad road or lane.
+  AgentId place(const ManualSpawn& spawn);
   // Actions for agents that are not listed default to zero; ids of agents that already ended
   // are ignored; an id never spawned in this episode throws std::invalid_argument.
   const StepResult& step(std::span<const AgentAction> actions);
@@ -135,9 +141,12 @@ class Scene {
   void clear_world();
   void apply_actions(std::span<const AgentAction> actions);
   // Returns nullptr when no destination is available (Parking Lot: no free space).
+  // engine_force, brake_force: the vehicle's (0: drawn, or the fixed ones with uniform vehicles).
   AgentState* spawn(int road, int lane, double s, double l, double heading_offset, double speed,
-                    int destination);
+                    int destination, double engine_force = 0, double brake_force = 0);
   int choose_destination(int road);
+  // spawn() of a hand-placed agent, with its road and lane checked.
+  AgentState& spawn_manual(const ManualSpawn& m);
   void update_localization(AgentState& a);
   // The continuous line a corner of the chassis is over (kNone: none that counts).
   OutOfRoadCause continuous_line_touched(const AgentState& a) const;

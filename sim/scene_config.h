@@ -43,6 +43,24 @@ struct SceneConfig {
   // the oldest entry of a two-action deque), and the lateral position on the lane positive to the
   // right. For the authors' checkpoints; learning does not depend on these conventions.
   bool metadrive_ego_obs = false;
+  // Differences from MetaDrive 0.2.5 that older runs were trained with (from_saved_proto turns
+  // them on for checkpoints that predate them); the defaults are MetaDrive's behaviour.
+  // Vehicles placed at rest on their suspension, instead of dropped with the chassis floor at
+  // HEIGHT / 2 + 1 m onto the ground (they move after about 0.45 s, and for the first 0.3 s are
+  // above the lidar's plane).
+  bool spawn_at_rest = false;
+  // The lidar sees every vehicle body whatever its height, instead of those its plane (1.2 m
+  // above the ground) cuts, as MetaDrive's ray test does.
+  bool lidar_sees_every_height = false;
+  // The side and lane-line detectors' ray 0 points ahead, instead of to the right (MetaDrive's
+  // detectors start 90 degrees from the heading).
+  bool detectors_start_ahead = false;
+  // The spawn slots of each scene's first road start at its beginning, instead of 10 m in (where
+  // MetaDrive's spawn road begins, after its 10 m lead-in road).
+  bool spawn_slots_from_road_start = false;
+  // Every vehicle with engine 800 N and brake 150 N per wheel, instead of MetaDrive's draw per
+  // vehicle (engine 750-850 N, brake 80-180 N; VehicleParams).
+  bool uniform_vehicles = false;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

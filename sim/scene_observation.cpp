@@ -49,8 +49,10 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
 
   // Ego state: road edges (or the side detector), 6 dynamic values, lateral position (or the
   // lane-line detector).
+  // MetaDrive's side and lane-line detectors start 90 degrees to the right of the heading.
+  const double detector_heading = config_.detectors_start_ahead ? a.heading : a.heading - 0.5 * kPi;
   if (layout.side_rays > 0) {
-    side_detector_->scan(a.x, a.y, a.heading, layout.side_rays, layout.side_range, o);
+    side_detector_->scan(a.x, a.y, detector_heading, layout.side_rays, layout.side_range, o);
     o += layout.side_rays;
   } else {
     const double to_left = 0.5 * w + ref_index * w - lc.l;
@@ -72,8 +74,8 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
   *o++ = unit((prev[1] + 1.0) * 0.5);
   *o++ = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);
   if (layout.lane_line_rays > 0) {
-    lane_line_detector_->scan(a.x, a.y, a.heading, layout.lane_line_rays, layout.lane_line_range,
-                              o);
+    lane_line_detector_->scan(a.x, a.y, detector_heading, layout.lane_line_rays,
+                              layout.lane_line_range, o);
     o += layout.lane_line_rays;
   } else {
     // Our lane coordinate is positive to the left; MetaDrive's is positive to the right.

@@ -15,6 +15,11 @@ proto::SceneSection to_section(const SceneConfig& c) {
   s.set_tollgate_metadrive_rules(c.tollgate_metadrive_rules);
   s.set_metadrive_steering_obs(c.metadrive_steering_obs);
   s.set_metadrive_ego_obs(c.metadrive_ego_obs);
+  s.set_spawn_at_rest(c.spawn_at_rest);
+  s.set_lidar_sees_every_height(c.lidar_sees_every_height);
+  s.set_detectors_start_ahead(c.detectors_start_ahead);
+  s.set_spawn_slots_from_road_start(c.spawn_slots_from_road_start);
+  s.set_uniform_vehicles(c.uniform_vehicles);
   s.set_lidar_range(c.lidar_range);
   s.set_lidar_rays(c.lidar_rays);
   s.set_substeps(c.substeps);
@@ -40,6 +45,12 @@ void apply_section(const proto::SceneSection& s, SceneConfig& c) {
   if (s.has_tollgate_metadrive_rules()) c.tollgate_metadrive_rules = s.tollgate_metadrive_rules();
   if (s.has_metadrive_steering_obs()) c.metadrive_steering_obs = s.metadrive_steering_obs();
   if (s.has_metadrive_ego_obs()) c.metadrive_ego_obs = s.metadrive_ego_obs();
+  if (s.has_spawn_at_rest()) c.spawn_at_rest = s.spawn_at_rest();
+  if (s.has_lidar_sees_every_height()) c.lidar_sees_every_height = s.lidar_sees_every_height();
+  if (s.has_detectors_start_ahead()) c.detectors_start_ahead = s.detectors_start_ahead();
+  if (s.has_spawn_slots_from_road_start())
+    c.spawn_slots_from_road_start = s.spawn_slots_from_road_start();
+  if (s.has_uniform_vehicles()) c.uniform_vehicles = s.uniform_vehicles();
   if (s.has_lidar_range()) c.lidar_range = s.lidar_range();
   if (s.has_lidar_rays()) c.lidar_rays = s.lidar_rays();
   if (s.has_substeps()) c.substeps = s.substeps();

@@ -23,11 +23,18 @@ struct VehicleParams {
   double ground_friction = 0.9;
   double gravity = 9.81;
   double max_steer_deg = 40.0;
-  double engine_force = 800.0;  // per wheel at full throttle
+  double engine_force = 800.0;  // per wheel at full throttle (with uniform vehicles)
+  // MetaDrive 0.2.5's multi-agent scenes spawn its DefaultVehicle, whose forces are drawn per
+  // vehicle from one uniform u: engine 750 + 100 u, brake 80 + 100 u (N per wheel).
+  double engine_force_min = 750.0, brake_force_min = 80.0, force_spread = 100.0;
   double idle_brake = 2.0;      // brake while throttle >= 0
   double brake_force = 150.0;   // per wheel at full brake
   double max_speed_kmh = 80.0;  // engine cut above this
   bool allow_reverse = false;   // Parking Lot: negative throttle drives backwards
+  // Height of the chassis floor (the body origin) when a vehicle is placed: MetaDrive 0.2.5
+  // puts it at HEIGHT / 2 + 1 m and lets it fall onto its wheels (about 0.45 s before the
+  // wheels bite). Negative: at rest on the suspension at once.
+  double spawn_height = 0.5 * 1.19 + 1.0;
 };
 
 }  // namespace copo::sim

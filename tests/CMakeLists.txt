@@ -145,3 +145,4 @@ endif()
 # An actor the learner does not hear reconnects as a new incarnation (actor/link_watch.h).
 add_test(NAME link_watch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_watch_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(link_watch PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+add_subdirectory(fidelity)

@@ -191,17 +191,25 @@ TEST(CorridorScenes, SideDetectorSeesTheRoadEdges) {
   Scene scene(lone_config("bottleneck"));
   const int entry = test::find_road(scene.network(), "east_entry");
   // Lane 1 of 4, centred: the yellow line is 1.5 lanes to the left, the white edge 2.5 to the
-  // right. The side detector has 4 rays: ray 1 points right, ray 3 left (50 m range).
+  // right. The side detector has 4 rays, starting 90 degrees right of the heading as
+  // MetaDrive's do: ray 0 points right, ray 2 left (50 m range).
   ManualSpawn spawn{entry, 1, 20.0, 0.0, 0.0, 0.0, -1};
   const StepResult& r = scene.reset(1, {&spawn, 1});
   const float* side = r.agents[0].obs;
-  EXPECT_NEAR(side[3] * 50.0, 1.5 * kLaneWidth, 1e-3);
-  EXPECT_NEAR(side[1] * 50.0, 2.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(side[2] * 50.0, 1.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(side[0] * 50.0, 2.5 * kLaneWidth, 1e-3);
   // Lane-line detector (after the 4 side and 6 ego values, 20 m): the broken lines beside the
   // lane are 1.75 m away on both sides.
   const float* lines = side + 4 + 6;
-  EXPECT_NEAR(lines[1] * 20.0, 0.5 * kLaneWidth, 1e-3);
-  EXPECT_NEAR(lines[3] * 20.0, 0.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(lines[0] * 20.0, 0.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(lines[2] * 20.0, 0.5 * kLaneWidth, 1e-3);
+  // Old checkpoints' detectors (detectors_start_ahead) start straight ahead: ray 1 right.
+  SceneConfig legacy = lone_config("bottleneck");
+  legacy.detectors_start_ahead = true;
+  Scene old(legacy);
+  const float* old_side = old.reset(1, {&spawn, 1}).agents[0].obs;
+  EXPECT_NEAR(old_side[1] * 50.0, 2.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(old_side[3] * 50.0, 1.5 * kLaneWidth, 1e-3);
 }
 
 }  // namespace

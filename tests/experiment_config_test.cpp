@@ -91,8 +91,8 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
   }
   // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2 + IPO, the Tollgate's
   // MetaDrive rules for CoPO and IPO, the 40 m-radius ablation on the Intersection and the
-  // Roundabout.
-  EXPECT_EQ(loaded, 40);
+  // Roundabout, and the Roundabout's authors-code IPO control.
+  EXPECT_EQ(loaded, 41);
 }
 
 // Each ablation differs from the paper preset's config in the neighbourhood radius only.

@@ -50,7 +50,8 @@ TEST(Lidar, MatchesBruteForceReference) {
     std::vector<float> out(rays);
     lidar.scan(obs[ego].x, obs[ego].y, heading, obs, ego, out.data());
     const auto ref =
-        test::brute_force_lidar({obs[ego].x, obs[ego].y}, heading, rays, range, as_views(obs), ego);
+        test::brute_force_lidar({obs[ego].x, obs[ego].y}, heading, rays, range, as_views(obs), ego,
+                                /*every_height=*/true);
     for (int i = 0; i < rays; ++i)
       ASSERT_NEAR(out[i], ref[i], 1e-5) << "trial " << trial << " ray " << i;
   }

@@ -141,7 +141,7 @@ TEST(ParkingLot, ReverseDrivingIsAllowed) {
   ManualSpawn spawn{west_in, 0, 14.0, 0.0, 0.0, 0.0, -1};
   scene.reset(3, {&spawn, 1});
   std::vector<AgentAction> back = {{0, {0.0f, -0.5f}}};
-  for (int t = 0; t < 20; ++t) scene.step(back);
+  for (int t = 0; t < 30; ++t) scene.step(back);  // the first 4 it falls onto its wheels
   const AgentStep& a = scene.last().agents[0];
   EXPECT_LT(a.info.x, 12.0);  // it moved backwards (west)
   EXPECT_GT(a.info.speed_kmh, 2.0);

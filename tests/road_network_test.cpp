@@ -59,12 +59,21 @@ TEST_P(NetworkTest, LanesAreParallelAtLaneWidth) {
 }
 
 TEST_P(NetworkTest, SpawnCapacityAndSlots) {
-  // 4 arms x 2 lanes x 6 slots (s = 4, 12, ..., 44 on the 50 usable metres of a 60 m arm).
+  // 4 arms x 2 lanes x 6 slots (s = 4, 12, ..., 44 on the 50 usable metres of a 60 m arm);
+  // the west arm's start 10 m in, where MetaDrive's spawn road begins after its lead-in road.
   EXPECT_EQ(net->spawn_capacity(), 48);
+  int shifted = 0;
   for (const SpawnSlot& slot : net->spawn_slots()) {
-    EXPECT_DOUBLE_EQ(slot.s, 4.0 + 8.0 * slot.index);
-    EXPECT_LE(slot.s + 4.0, net->road(slot.road).lanes[slot.lane].length() - 10.0 + 1e-9);
+    const Road& road = net->road(slot.road);
+    EXPECT_DOUBLE_EQ(slot.s, road.spawn_from + 4.0 + 8.0 * slot.index);
+    EXPECT_LE(slot.s - road.spawn_from + 4.0, road.lanes[slot.lane].length() - 10.0 + 1e-9);
+    EXPECT_LE(slot.s + 4.0, road.lanes[slot.lane].length() + 1e-9);
+    shifted += road.spawn_from > 0;
   }
+  EXPECT_EQ(shifted, 12);  // the west arm's 2 lanes x 6
+  // Old checkpoints' slots (spawn_slots_from_road_start): from each road's start.
+  for (const SpawnSlot& slot : net->spawn_slots(true))
+    EXPECT_DOUBLE_EQ(slot.s, 4.0 + 8.0 * slot.index);
   EXPECT_EQ(net->spawn_roads().size(), 4u);
   EXPECT_EQ(net->destination_roads().size(), 4u);
 }

@@ -169,7 +169,18 @@ TEST(SavedConfigs, FieldsOlderCheckpointsLackKeepTheirOldValues) {
   old.clear_num_envs();
   old.clear_fragment_length();
   old.mutable_scene()->clear_respawn_rule();
+  old.mutable_scene()->clear_spawn_at_rest();
+  old.mutable_scene()->clear_lidar_sees_every_height();
+  old.mutable_scene()->clear_detectors_start_ahead();
+  old.mutable_scene()->clear_spawn_slots_from_road_start();
+  old.mutable_scene()->clear_uniform_vehicles();
   const TrainConfig saved = from_saved_proto(old);
+  // The scene as it was before it followed MetaDrive 0.2.5 in these (tests/fidelity).
+  EXPECT_TRUE(saved.scene.spawn_at_rest);
+  EXPECT_TRUE(saved.scene.lidar_sees_every_height);
+  EXPECT_TRUE(saved.scene.detectors_start_ahead);
+  EXPECT_TRUE(saved.scene.spawn_slots_from_road_start);
+  EXPECT_TRUE(saved.scene.uniform_vehicles);
   EXPECT_EQ(saved.lcf_gradient, "product_of_means");
   EXPECT_EQ(saved.neighbourhood, "acted");
   EXPECT_EQ(saved.scene.respawn_rule, "fill_in_order");
@@ -180,6 +191,9 @@ TEST(SavedConfigs, FieldsOlderCheckpointsLackKeepTheirOldValues) {
   EXPECT_EQ(fresh.lcf_gradient, "per_minibatch");
   EXPECT_EQ(fresh.neighbourhood, "active_after_step");
   EXPECT_EQ(fresh.scene.respawn_rule, "one_random");
+  EXPECT_FALSE(fresh.scene.spawn_at_rest || fresh.scene.lidar_sees_every_height ||
+               fresh.scene.detectors_start_ahead || fresh.scene.spawn_slots_from_road_start ||
+               fresh.scene.uniform_vehicles);
   EXPECT_EQ(fresh.num_envs, 4);
   EXPECT_NE(training_difference(saved, fresh), "");
   // Written fields are kept as written.

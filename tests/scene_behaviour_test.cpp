@@ -69,7 +69,8 @@ TEST(SceneBehaviour, PositiveSteeringTurnsLeft) {
   ManualSpawn spawn{test::find_road(scene.network(), "west_in"), 1, 10.0, 0.0, 0.0, 8.0, -1};
   scene.reset(3, {&spawn, 1});
   std::vector<AgentAction> act = {{0, {0.3f, 0.2f}}};
-  for (int t = 0; t < 5; ++t) scene.step(act);
+  // The first 4 steps it falls onto its wheels (spawn_at_rest off), then it turns.
+  for (int t = 0; t < 10; ++t) scene.step(act);
   EXPECT_GT(scene.last().agents[0].info.heading, 0.05);
   // Steering observation reflects the applied angle: 0.3 * 40 degrees -> (0.3 + 1) / 2.
   EXPECT_NEAR(scene.last().agents[0].obs[4], 0.65, 1e-3);
@@ -176,6 +177,7 @@ INSTANTIATE_TEST_SUITE_P(BothScenes, ReachDestination,
 
 TEST(SceneBehaviour, LidarOfHandPlacedVehiclesMatchesBruteForce) {
   SceneConfig c = lone_config("intersection");
+  c.spawn_at_rest = true;  // on their wheels at once, so that the lidar's plane cuts every one
   Scene scene(c);
   const RoadNetwork& net = scene.network();
   std::vector<ManualSpawn> spawns;
@@ -197,6 +199,90 @@ TEST(SceneBehaviour, LidarOfHandPlacedVehiclesMatchesBruteForce) {
       hits += ref[i] < 1.0;
     }
     EXPECT_GT(hits, 0);
+  }
+}
+
+// MetaDrive 0.2.5 places a vehicle with its chassis floor at HEIGHT / 2 + 1 m and lets it fall:
+// its wheels touch the ground after about 0.45 s, so full throttle moves it only from step 5.
+TEST(SceneBehaviour, PlacedVehiclesFallOntoTheirWheels) {
+  for (bool at_rest : {false, true}) {
+    SceneConfig c = lone_config("intersection");
+    c.spawn_at_rest = at_rest;
+    Scene scene(c);
+    ManualSpawn spawn{test::find_road(scene.network(), "west_in"), 0, 20.0, 0.0, 0.0, 0.0, -1};
+    scene.reset(1, {&spawn, 1});
+    EXPECT_NEAR(scene.agent(0)->z, at_rest ? 0.539 : 0.5 * 1.19 + 1.0, 1e-3);
+    std::vector<AgentAction> go = {{0, {0.0f, 1.0f}}};
+    for (int t = 1; t <= 4; ++t) {
+      scene.step(go);
+      if (!at_rest) EXPECT_EQ(scene.agent(0)->speed_kmh, 0.0) << "step " << t;
+    }
+    if (at_rest) EXPECT_GT(scene.agent(0)->speed_kmh, 3.0);
+    for (int t = 5; t <= 30; ++t) scene.step(go);
+    EXPECT_NEAR(scene.agent(0)->z, 0.539, 0.01);  // at rest on its suspension
+    EXPECT_GT(scene.agent(0)->speed_kmh, 15.0);
+  }
+}
+
+// MetaDrive's lidar is a ray test 1.2 m above the ground: the vehicles of a reset, still falling,
+// are above it for their first 3 steps.
+TEST(SceneBehaviour, LidarSeesOnlyTheBodiesItsPlaneCuts) {
+  for (bool every_height : {false, true}) {
+    SceneConfig c = lone_config("intersection");
+    c.lidar_sees_every_height = every_height;
+    Scene scene(c);
+    const int west = test::find_road(scene.network(), "west_in");
+    std::vector<ManualSpawn> spawns = {{west, 0, 20.0, 0.0, 0.0, 0.0, -1},
+                                       {west, 0, 30.0, 0.0, 0.0, 0.0, -1}};
+    auto hits = [&](const StepResult& r) {
+      int n = 0;
+      for (int i = 0; i < 72; ++i) n += r.agents[0].obs[scene.lidar_offset() + i] < 1.0f;
+      return n;
+    };
+    const StepResult& r0 = scene.reset(1, spawns);
+    if (every_height) {
+      EXPECT_GT(hits(r0), 0);
+    } else {
+      EXPECT_EQ(hits(r0), 0);
+    }
+    std::vector<AgentAction> none;
+    for (int t = 0; t < 3; ++t) scene.step(none);
+    EXPECT_GT(hits(scene.last()), 0);  // landed: the plane cuts the other body
+    std::vector<VehicleView> vs;
+    scene.vehicles(vs);
+    const auto& a = scene.last().agents[0];
+    const auto ref = test::brute_force_lidar({a.info.x, a.info.y}, a.info.heading, 72, 40.0, vs,
+                                             a.id, every_height);
+    for (int i = 0; i < 72; ++i) EXPECT_NEAR(a.obs[scene.lidar_offset() + i], ref[i], 1e-5);
+  }
+}
+
+// MetaDrive's multi-agent scenes spawn its DefaultVehicle, whose forces are drawn per vehicle:
+// engine 750 + 100 u and brake 80 + 100 u newtons per wheel, for one uniform u.
+TEST(SceneBehaviour, VehicleForcesAreDrawnPerVehicle) {
+  SceneConfig c;
+  c.scene = "roundabout";
+  Scene scene(c);
+  scene.reset(4);
+  std::vector<AgentId> ids;
+  scene.alive_agents(ids);
+  double lo = 1e9, hi = 0;
+  for (AgentId id : ids) {
+    const AgentState* a = scene.agent(id);
+    EXPECT_GE(a->engine_force, 750.0);
+    EXPECT_LE(a->engine_force, 850.0);
+    EXPECT_NEAR(a->brake_force, a->engine_force - 670.0, 1e-9);
+    lo = std::min(lo, a->engine_force);
+    hi = std::max(hi, a->engine_force);
+  }
+  EXPECT_GT(hi - lo, 50.0);  // 40 draws spread over most of the range
+  c.uniform_vehicles = true;
+  Scene uniform(c);
+  uniform.reset(4);
+  uniform.alive_agents(ids);
+  for (AgentId id : ids) {
+    EXPECT_EQ(uniform.agent(id)->engine_force, 800.0);
+    EXPECT_EQ(uniform.agent(id)->brake_force, 150.0);
   }
 }
 

@@ -129,11 +129,12 @@ TEST_P(SceneConformance, RespawnsWithFreshIds) {
         EXPECT_TRUE(seen.insert(a.id).second) << "id " << a.id << " reused";
         EXPECT_EQ(a.reward, 0.0f);
         ++respawned;
-        // Respawns happen at the upstream end of a spawn lane (slot 0: s = 4 +- 1 m).
+        // Respawns happen at the upstream end of a spawn lane (slot 0: s = 4 +- 1 m from where
+        // the road's slots begin).
         const AgentState* st = scene.agent(a.id);
         ASSERT_NE(st, nullptr);
         EXPECT_TRUE(scene.network().road(st->road).spawn);
-        EXPECT_NEAR(st->coord.s, 4.0, 1.0 + 1e-9);
+        EXPECT_NEAR(st->coord.s, scene.network().road(st->road).spawn_from + 4.0, 1.0 + 1e-9);
       } else {
         EXPECT_TRUE(seen.count(a.id));
         EXPECT_FALSE(ended.count(a.id)) << "agent " << a.id << " reported after it ended";

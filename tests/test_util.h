@@ -34,14 +34,17 @@ inline double ray_rectangle_distance(Vec2 o, Vec2 d, const sim::VehicleView& v) 
   return best;
 }
 
+// Vehicles the lidar's plane, 1.2 m above the ground, does not cut (falling after a placement)
+// are not seen, unless every_height.
 inline std::vector<double> brute_force_lidar(Vec2 o, double heading, int rays, double range,
                                              const std::vector<sim::VehicleView>& vehicles,
-                                             sim::AgentId skip) {
+                                             sim::AgentId skip, bool every_height = false) {
   std::vector<double> out(rays, 1.0);
   for (int i = 0; i < rays; ++i) {
     const Vec2 d = unit_vector(heading - i * 2.0 * kPi / rays);
     for (const auto& v : vehicles) {
       if (v.id == skip) continue;
+      if (!every_height && (v.z > 1.2 || v.z + 1.19 < 1.2)) continue;
       const double t = ray_rectangle_distance(o, d, v);
       if (t < range) out[i] = std::min(out[i], t / range);
     }

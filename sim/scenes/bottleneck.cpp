@@ -23,6 +23,7 @@ static std::shared_ptr<const RoadNetwork> build_bottleneck() {
     c.section("widen", x(100), x(120), merged, four, Y, B, W);
     const int exit = c.section("exit", x(120), x(180), four, four, Y, B, W);
     net->mutable_road(entry).spawn = true;
+    if (dir > 0) net->mutable_road(entry).spawn_from = 10.0;  // from the origin (spawn_from)
     net->mutable_road(exit).destination = true;
   }
   net->finalize();

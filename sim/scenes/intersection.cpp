@@ -51,6 +51,7 @@ static std::shared_ptr<const RoadNetwork> build_intersection() {
     Road r_in = make(
         arm + "_in", arm_in0, [&](RoadPen& p) { return p.straight(arm_length); }, Y, B, W, true);
     r_in.spawn = true;
+    if (k == 0) r_in.spawn_from = 10.0;  // the road from the origin (RoadNetwork: spawn_from)
     arm_in[k] = net->add_road(std::move(r_in));
     Road r_out = make(
         arm + "_out", arm_out0, [&](RoadPen& p) { return p.straight(arm_length); }, Y, B, W, true);

@@ -193,6 +193,7 @@ static std::shared_ptr<const RoadNetwork> build_parking_lot() {
     r.spawn = true;
     r.single_spawn_slot = true;
   }
+  net->mutable_road(west_in).spawn_from = 10.0;  // the road from the origin (spawn_from)
   for (int id : {west_out, north_out, south_out}) net->mutable_road(id).destination = true;
   net->finalize();
   return net;

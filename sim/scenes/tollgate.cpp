@@ -32,6 +32,7 @@ std::shared_ptr<const RoadNetwork> build_tollgate() {
     c.section("narrow", 117, 152, eight, fanned, Y, B, W);
     const int exit = c.section("exit", 152, kLength, three, three, Y, B, W);
     net->mutable_road(entry).spawn = true;
+    net->mutable_road(entry).spawn_from = 10.0;  // from the origin (RoadNetwork: spawn_from)
     net->mutable_road(exit).destination = true;
     net->mutable_road(block).zone = kTollBlock;
   }

@@ -1,0 +1,62 @@
+# The differential harness against MetaDrive 0.2.5: our scenes replay traces recorded there
+# (tests/data/metadrive, re-recorded by record/record_all.sh) and are held to the thresholds of
+# check_replay.py and geometry_check.py. No MetaDrive needed here.
+set(FIDELITY_DATA ${PROJECT_SOURCE_DIR}/tests/data/metadrive)
+set(FIDELITY_PY ${COPO_PYTHON_EXECUTABLE})
+if(NOT FIDELITY_PY)
+  set(FIDELITY_PY /usr/bin/python3)
+endif()
+# Gaps the harness has found and not yet closed (docs/fidelity.md lists them with their causes):
+# labelled fidelity_gap, which the README's test command leaves out, so that they stay visible
+# (ctest -L fidelity_gap) without failing every build.
+set(FIDELITY_GAPS
+  fidelity_obs_tollgate fidelity_obs_bottleneck fidelity_obs_parking_lot
+  fidelity_endings_parking_lot
+  fidelity_geometry_roundabout fidelity_geometry_tollgate fidelity_geometry_bottleneck
+  fidelity_geometry_parking_lot)
+
+add_test(NAME fidelity_dynamics
+         COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
+                 --copo-replay $<TARGET_FILE:copo_replay> --scene intersection --check dynamics
+                 ${FIDELITY_DATA}/dynamics/intersection_accel40_coast.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_accel60_brake.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_const_-0.3_0.5.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_const_0.3_0.5.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_const_0_0.5.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_const_0_1.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_const_1_0.3.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_random_seed1.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_sine50_t0.6.csv.gz
+                 ${FIDELITY_DATA}/dynamics/intersection_throttle_ramp.csv.gz
+                 ${FIDELITY_DATA}/dynamics/roundabout_const_0_1.csv.gz
+                 ${FIDELITY_DATA}/dynamics/roundabout_sine50_t0.6.csv.gz)
+foreach(scene intersection roundabout tollgate bottleneck parking_lot)
+  set(md ${scene})
+  if(scene STREQUAL "parking_lot")
+    set(md parkinglot)
+  endif()
+  foreach(check obs endings)
+    set(kind observations)
+    if(check STREQUAL "endings")
+      set(kind endings)
+    endif()
+    add_test(NAME fidelity_${check}_${scene}
+             COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
+                     --copo-replay $<TARGET_FILE:copo_replay> --scene ${scene} --check ${kind}
+                     ${FIDELITY_DATA}/multiagent/${md}_seed0.csv.gz
+                     ${FIDELITY_DATA}/multiagent/${md}_seed1.csv.gz)
+  endforeach()
+  add_test(NAME fidelity_geometry_${scene}
+           COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_check.py
+                   --copo-replay $<TARGET_FILE:copo_replay> --scene ${scene} --check
+                   --metadrive ${FIDELITY_DATA}/geometry/${md}.json.gz)
+endforeach()
+get_property(fidelity_tests DIRECTORY PROPERTY TESTS)
+foreach(t ${fidelity_tests})
+  list(FIND FIDELITY_GAPS ${t} gap)
+  if(gap GREATER -1)
+    set_tests_properties(${t} PROPERTIES LABELS "fidelity;fidelity_gap")
+  else()
+    set_tests_properties(${t} PROPERTIES LABELS fidelity)
+  endif()
+endforeach()

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Re-records tests/data/metadrive/ from MetaDrive 0.2.5 (built as ../shared/tools/metadrive/
+# README.md says; pass its env.sh): the single-vehicle dynamics traces, the multi-agent traces
+# (observations only in each agent's first row, to keep the data small) and the geometry dumps.
+# The action programs are the reference pack's. About 10 minutes on 2 cores.
+# Usage: tests/fidelity/record/record_all.sh METADRIVE_ENV_SH [REFERENCE_DIR] [OUT_DIR]
+set -euo pipefail
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+ROOT="$(cd "$HERE/../../.." && pwd)"
+ENV_SH="${1:?usage: record_all.sh METADRIVE_ENV_SH [REFERENCE_DIR] [OUT_DIR]}"
+REF="${2:-$ROOT/../shared/reference/metadrive}"
+OUT="${3:-$ROOT/tests/data/metadrive}"
+TOOLS="$(cd "$REF/../../tools/metadrive" 2> /dev/null && pwd || true)"
+# shellcheck disable=SC1090
+source "$ENV_SH"
+PY=/usr/bin/python3
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$OUT/dynamics" "$OUT/multiagent" "$OUT/geometry"
+for scene in intersection roundabout; do
+  for actions in "$REF"/dynamics/actions/*.csv; do
+    program="$(basename "$actions" .csv)"
+    $PY "$HERE/record_metadrive.py" --scene "$scene" --seed 0 --num-agents 1 --no-terminate \
+      --actions "$actions" --steps 200 --out "$tmp/${scene}_$program.csv" > /dev/null 2>&1
+    gzip -9n -c "$tmp/${scene}_$program.csv" > "$OUT/dynamics/${scene}_$program.csv.gz"
+  done
+done
+for scene in intersection roundabout tollgate bottleneck parkinglot; do
+  for seed in 0 1; do
+    # The Parking Lot's destinations iterate a Python set of roads: fixed string hashing.
+    PYTHONHASHSEED=0 $PY "$HERE/record_metadrive.py" --scene "$scene" --seed "$seed" --obs first \
+      --actions "$REF/multiagent/${scene}_seed${seed}_actions.csv.gz" --steps 300 \
+      --out "$tmp/${scene}_seed$seed.csv" > /dev/null 2>&1
+    gzip -9n -c "$tmp/${scene}_seed$seed.csv" > "$OUT/multiagent/${scene}_seed$seed.csv.gz"
+  done
+  if [ -n "$TOOLS" ] && [ -f "$TOOLS/dump_geometry.py" ]; then
+    PYTHONHASHSEED=0 $PY "$TOOLS/dump_geometry.py" --scene "$scene" --seed 0 --out "$tmp/$scene.json" > /dev/null 2>&1
+    gzip -9n -c "$tmp/$scene.json" > "$OUT/geometry/$scene.json.gz"
+  else
+    gzip -9n -c "$REF/geometry/$scene.json" > "$OUT/geometry/$scene.json.gz"
+  fi
+done
+du -sh "$OUT"
