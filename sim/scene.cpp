@@ -376,6 +376,10 @@ void Scene::update_localization(AgentState& a) {
   a.coord = ref.coord;
 }
 
+namespace {
+constexpr double kLineBodyHalfWidth = 0.15 / 4;  // MetaDrive's LANE_LINE_WIDTH / 4
+}  // namespace
+
 OutOfRoadCause Scene::continuous_line_touched(const AgentState& a) const {
   const Lane& lane = network_->road(a.road).lanes[a.lane];
   auto counts = [&](LineType t) {
@@ -388,7 +392,10 @@ OutOfRoadCause Scene::continuous_line_touched(const AgentState& a) const {
   const Vec2 u = unit_vector(a.heading), n = u.left_normal();
   const Vec2 c{a.x, a.y};
   const double hl = 0.5 * p.chassis_length, hw = 0.5 * p.chassis_width;
-  const double half = 0.5 * lane.width();
+  // MetaDrive's continuous lines are bodies LANE_LINE_WIDTH / 2 = 0.075 m wide: the chassis
+  // touches one 0.0375 m before the line's centre.
+  const double half =
+      0.5 * lane.width() - (config_.line_contact_at_centre ? 0.0 : kLineBodyHalfWidth);
   auto cause = [](LineType t) {
     return t == LineType::kContinuousYellow ? OutOfRoadCause::kYellowLine
                                             : OutOfRoadCause::kWhiteLine;

@@ -61,6 +61,9 @@ struct SceneConfig {
   // Every vehicle with engine 800 N and brake 150 N per wheel, instead of MetaDrive's draw per
   // vehicle (engine 750-850 N, brake 80-180 N; VehicleParams).
   bool uniform_vehicles = false;
+  // A continuous line is touched when a chassis corner crosses its centre, instead of its body's
+  // edge 0.0375 m before it (MetaDrive's line bodies are 0.075 m wide).
+  bool line_contact_at_centre = false;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

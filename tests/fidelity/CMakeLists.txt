@@ -60,3 +60,11 @@ foreach(t ${fidelity_tests})
     set_tests_properties(${t} PROPERTIES LABELS fidelity)
   endif()
 endforeach()
+
+# The authors' released policies (exports of tests/fidelity/authors_policies.sh) evaluated in our
+# scenes against MetaDrive's evaluation of them: 20 episodes each, about a minute.
+add_test(NAME fidelity_authors_policies
+         COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/authors_check.py
+                 --copo-eval $<TARGET_FILE:copo_eval> --exports ${PROJECT_SOURCE_DIR}/tests/data/authors
+                 --metadrive ${FIDELITY_DATA}/authors_policies_in_metadrive.csv)
+set_tests_properties(fidelity_authors_policies PROPERTIES LABELS "fidelity;long" TIMEOUT 900)

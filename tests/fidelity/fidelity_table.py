@@ -10,7 +10,7 @@ import os
 import subprocess
 
 LEGACY = ["spawn_at_rest=true", "lidar_sees_every_height=true", "detectors_start_ahead=true",
-          "spawn_slots_from_road_start=true", "uniform_vehicles=true"]
+          "spawn_slots_from_road_start=true", "uniform_vehicles=true", "line_contact_at_centre=true"]
 SCENES = [("intersection", "intersection"), ("roundabout", "roundabout"), ("tollgate", "tollgate"),
           ("bottleneck", "bottleneck"), ("parking_lot", "parkinglot")]
 
