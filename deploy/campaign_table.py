@@ -118,6 +118,51 @@ def welch_t(a, b):
     return (statistics.fmean(a) - statistics.fmean(b)) / math.sqrt(va + vb) if va + vb > 0 else float("nan")
 
 
+def welch_df(a, b):
+    """Welch-Satterthwaite degrees of freedom of mean(a) - mean(b); nan when undefined."""
+    if len(a) < 2 or len(b) < 2:
+        return float("nan")
+    va, vb = statistics.variance(a) / len(a), statistics.variance(b) / len(b)
+    den = va * va / (len(a) - 1) + vb * vb / (len(b) - 1)
+    return (va + vb) ** 2 / den if den > 0 else float("nan")
+
+
+def _betacf(a, b, x):
+    """Continued fraction of the regularised incomplete beta function (modified Lentz)."""
+    tiny, c, d = 1e-300, 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 400):
+        for num in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                    -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            break
+    return h
+
+
+def incomplete_beta(a, b, x):
+    """I_x(a, b), the regularised incomplete beta function, for 0 <= x <= 1."""
+    if x <= 0.0 or x >= 1.0:
+        return 0.0 if x <= 0.0 else 1.0
+    lead = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) +
+                    b * math.log1p(-x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return lead * _betacf(a, b, x) / a
+    return 1.0 - lead * _betacf(b, a, 1.0 - x) / b
+
+
+def t_p_two_sided(t, df):
+    """P(|T| >= |t|) for Student's t with df degrees of freedom (df need not be whole)."""
+    if math.isnan(t) or math.isnan(df):
+        return float("nan")
+    return incomplete_beta(0.5 * df, 0.5, df / (df + t * t))
+
+
 def bootstrap_ci(a, b, resamples=10000, level=0.95):
     """Percentile bootstrap interval of mean(a) - mean(b), resampling each group's seeds with
     replacement; a fixed generator, so that the table is the same on every run."""
@@ -178,6 +223,29 @@ def render(root):
             ts.append(f"{statistics.fmean(a) - statistics.fmean(b):+.3f} (t {t:.2f}; "
                       f"{lo:+.3f} to {hi:+.3f})" if not math.isnan(t) else "-")
         emit(f"| {scene} | {preset} | {len(c)} / {len(i)} | " + " | ".join(ts) + " |")
+    emit("\n## The claim on the Intersection and the Roundabout, with p values\n")
+    emit("CoPO against IPO trained with the same preset: each mean ± std over seeds, the difference, "
+         "Welch's t with its Welch-Satterthwaite degrees of freedom and the two-sided p value of "
+         "that t distribution, and the 95 % bootstrap interval. The paper: CoPO .814 / .779, IPO "
+         ".723 / .687 (Intersection / Roundabout).\n")
+    emit("| scene | pair | protocol | seeds CoPO / IPO | CoPO | IPO | difference | t | df | p | bootstrap 95 % | paper CoPO / IPO |")
+    emit("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    claim = [("copo_radius40", "ipo", "CoPO 40 m against IPO (paper preset)"),
+             ("copo_authors_code", "ipo_authors_code", "authors-code CoPO against its IPO")]
+    for scene in ("intersection", "roundabout"):
+        pub_c, pub_i = PUBLISHED["copo"][SCENES.index(scene)][0], PUBLISHED["ipo"][SCENES.index(scene)][0]
+        for copo, ipo, label in claim:
+            c, i = groups.get((scene, copo), []), groups.get((scene, ipo), [])
+            if not c or not i:
+                continue
+            for p in PROTOCOLS:
+                a, b = [r[p] for r in c if p in r], [r[p] for r in i if p in r]
+                t, df = welch_t(a, b), welch_df(a, b)
+                lo, hi = bootstrap_ci(a, b)
+                emit(f"| {scene} | {label} | {p} | {len(a)} / {len(b)} | {fmt(*mean_std(a))} | "
+                     f"{fmt(*mean_std(b))} | {statistics.fmean(a) - statistics.fmean(b):+.3f} | "
+                     f"{t:.2f} | {df:.1f} | {t_p_two_sided(t, df):.4f} | {lo:+.3f} to {hi:+.3f} | "
+                     f"{pub_c:.3f} / {pub_i:.3f} |")
     emit("\n## Table 3: test success with rule-based vehicles (final policy, mean over seeds)\n")
     emit("| scene | algorithm | seeds | 0 % | 25 % | 50 % | 75 % |")
     emit("|---|---|---|---|---|---|---|")

@@ -146,3 +146,5 @@ endif()
 add_test(NAME link_watch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_watch_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(link_watch PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 add_subdirectory(fidelity)
+# The campaign tables' statistics (Welch's degrees of freedom, Student's t p values).
+add_test(NAME campaign_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_stats_test.py)
