@@ -41,7 +41,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import obs_adapter  # noqa: E402
 
-CAMPAIGN = "/work/main/docs/results/campaign"
+CAMPAIGN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "docs", "results", "campaign")
 FIELDS = ["scene", "run", "algo", "seed", "episode", "success", "crash", "out_of_road", "max_step",
           "mean_speed_kmh", "agents_ended", "env_steps", "episode_seed", "agents_appeared",
           "crash_any", "out_of_road_any", "n_success", "n_crash", "n_out_of_road", "n_max_step",
