@@ -34,7 +34,7 @@ struct VehicleParams {
   // Height of the chassis floor (the body origin) when a vehicle is placed: MetaDrive 0.2.5
   // puts it at HEIGHT / 2 + 1 m and lets it fall onto its wheels (about 0.45 s before the
   // wheels bite). Negative: at rest on the suspension at once.
-  double spawn_height = 0.5 * 1.19 + 1.0;
+  double spawn_height = 0.5 * chassis_height + 1.0;
 };
 
 }  // namespace copo::sim
