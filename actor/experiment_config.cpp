@@ -124,6 +124,7 @@ TrainConfig from_saved_proto(const proto::Experiment& saved) {
   if (!scene.has_spawn_slots_from_road_start()) scene.set_spawn_slots_from_road_start(true);
   if (!scene.has_uniform_vehicles()) scene.set_uniform_vehicles(true);
   if (!scene.has_line_contact_at_centre()) scene.set_line_contact_at_centre(true);
+  if (!scene.has_road_network_version()) scene.set_road_network_version(1);
   if (!e.has_num_envs()) e.set_num_envs(1);
   if (!e.has_fragment_length()) e.set_fragment_length(0);
   return from_proto(e);

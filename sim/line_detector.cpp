@@ -8,6 +8,12 @@
 namespace copo::sim {
 namespace {
 
+// MetaDrive 0.2.5's line bodies (DrivableAreaProperty): a box LANE_LINE_WIDTH / 2 wide per chord
+// of LANE_SEGMENT_LENGTH along a continuous line, and per STRIPE_LENGTH dash of a broken one.
+constexpr double kChordLength = 4.0;
+constexpr double kStripeLength = 1.5;
+constexpr double kBodyHalfWidth = 0.15 / 4;
+
 void add_boundary(const Lane& lane, double l, std::vector<Vec2>& pts) {
   pts.clear();
   // Arcs become chords of at most 1 m (sagitta below 1 cm for radii above 12 m).
@@ -15,23 +21,63 @@ void add_boundary(const Lane& lane, double l, std::vector<Vec2>& pts) {
   for (int i = 0; i < n; ++i) pts.push_back(lane.position(lane.length() * i / (n - 1), l));
 }
 
+// The stretches [s0, s1] of a lane's line that carry a body, for a piece [a, b] of the lane
+// (MetaDrive builds some of our roads as two: Road::line_split).
+void add_pieces(bool broken, double a, double b, std::vector<std::pair<double, double>>& out) {
+  const double length = b - a;
+  if (broken) {
+    // construct_broken_line: int(L / 3) dashes at 3 k, the last one ending 1.5 m before the end.
+    const int n = static_cast<int>(length / (2.0 * kStripeLength));
+    for (int k = 0; k < n; ++k) {
+      const double s0 = a + 2.0 * kStripeLength * k;
+      const double s1 = k + 1 == n ? b - kStripeLength : s0 + kStripeLength;
+      out.push_back({s0, s1});
+    }
+  } else {
+    // construct_continuous_line: int(L / 4) chords (one when shorter), the last to the end.
+    const int n = std::max(1, static_cast<int>(length / kChordLength));
+    for (int k = 0; k < n; ++k)
+      out.push_back({a + kChordLength * k, k + 1 == n ? b : a + kChordLength * (k + 1)});
+  }
+}
+
 }  // namespace
 
-LineDetector::LineDetector(const RoadNetwork& net, bool continuous_only) {
+LineDetector::LineDetector(const RoadNetwork& net, bool continuous_only, bool line_bodies) {
   std::vector<Vec2> pts;
+  std::vector<std::pair<double, double>> pieces;
   auto wanted = [&](LineType t) {
     return t != LineType::kNone && (!continuous_only || is_continuous(t));
+  };
+  auto add_bodies = [&](const Road& r, const Lane& lane, LineType t, double l) {
+    pieces.clear();
+    const bool broken = !is_continuous(t);
+    if (r.line_split > 0.0 && r.line_split < lane.length()) {
+      add_pieces(broken, 0.0, r.line_split, pieces);
+      add_pieces(broken, r.line_split, lane.length(), pieces);
+    } else {
+      add_pieces(broken, 0.0, lane.length(), pieces);
+    }
+    for (const auto& [s0, s1] : pieces) {
+      const Vec2 p0 = lane.position(s0, l), p1 = lane.position(s1, l);
+      const double len = (p1 - p0).norm();
+      if (len <= 0.0) continue;  // MetaDrive skips an empty body
+      const Vec2 u = (p1 - p0) * (1.0 / len), n = u.left_normal() * kBodyHalfWidth;
+      const Vec2 c[4] = {p0 + n, p1 + n, p1 - n, p0 - n};
+      for (int k = 0; k < 4; ++k) segments_.push_back({c[k], c[(k + 1) % 4]});
+    }
   };
   for (const Road& r : net.roads()) {
     for (size_t i = 0; i < r.lanes.size(); ++i) {
       const Lane& lane = r.lanes[i];
       const double half = 0.5 * lane.width();
-      if (i == 0 && wanted(lane.left_line)) {
-        add_boundary(lane, half, pts);
-        for (size_t k = 0; k + 1 < pts.size(); ++k) segments_.push_back({pts[k], pts[k + 1]});
-      }
-      if (wanted(lane.right_line)) {
-        add_boundary(lane, -half, pts);
+      for (const auto& [t, l] : {std::pair{lane.left_line, half}, {lane.right_line, -half}}) {
+        if (!wanted(t) || (l > 0 && i != 0)) continue;  // a left line only on lane 0
+        if (line_bodies) {
+          add_bodies(r, lane, t, l);
+          continue;
+        }
+        add_boundary(lane, l, pts);
         for (size_t k = 0; k + 1 < pts.size(); ++k) segments_.push_back({pts[k], pts[k + 1]});
       }
     }

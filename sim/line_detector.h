@@ -2,7 +2,9 @@
 // Rays in the ground plane against the painted lines of a road network: the "side detector"
 // (continuous lines: road edges and centre lines) and the "lane-line detector" (all lines).
 // Same ray convention as the lidar: ray i at heading - i * 360/n degrees, value = distance /
-// range, 1 when nothing is hit. Broken lines are treated as solid (their gaps are not modelled).
+// range, 1 when nothing is hit. Lines are seen as MetaDrive 0.2.5 builds their bodies
+// (line_bodies): boxes 0.075 m wide, continuous lines in 4 m chords, broken lines as 1.5 m dashes
+// every 3 m; or, for older runs, as zero-width lines with broken ones solid.
 #include <vector>
 
 #include "common/vec2.h"
@@ -12,8 +14,9 @@ namespace copo::sim {
 
 class LineDetector {
  public:
-  // continuous_only: only continuous white and yellow lines are seen.
-  LineDetector(const RoadNetwork& network, bool continuous_only);
+  // continuous_only: only continuous white and yellow lines are seen. line_bodies: MetaDrive's
+  // line bodies (above) instead of zero-width solid lines.
+  LineDetector(const RoadNetwork& network, bool continuous_only, bool line_bodies = true);
 
   void scan(double x, double y, double heading, int num_rays, double range, float* out) const;
   int num_segments() const { return static_cast<int>(segments_.size()); }

@@ -27,6 +27,9 @@ struct Road {
   // Where the spawn slots begin along the road: MetaDrive's first road of every scene is a 10 m
   // lead-in road before its spawn road, so the slots of ours that stands for both start 10 m in.
   double spawn_from = 0.0;
+  // MetaDrive builds this road as two, split at this s (its 10 m lead-in road at each scene's
+  // origin), so its broken lines' dashes start again there (sim/line_detector.h). 0: one road.
+  double line_split = 0.0;
   // A scene-defined area the road belongs to, for the scene's rules (sim/scene_rules.h): a
   // parking space's index, the toll block. -1: none.
   int zone = -1;

@@ -53,7 +53,7 @@ long Scene::constructed() { return scenes_constructed.load(); }
 
 Scene::Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traffic)
     : config_(resolve_scene_config(config)),
-      spec_(scene_spec(config_.scene)),
+      spec_(scene_spec(config_.scene, config_.road_network_version)),
       network_(spec_.network),
       lidar_(config_.lidar_rays, config_.lidar_range),
       rng_(config_.seed),
@@ -62,10 +62,12 @@ Scene::Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traff
       traffic_(std::move(traffic)) {
   scenes_constructed.fetch_add(1);
   obs_dim_ = spec_.observation.dim(config_.lidar_rays);
+  // Road network version 2 comes with MetaDrive's line bodies (sim/line_detector.h).
+  const bool line_bodies = config_.road_network_version >= 2;
   if (spec_.observation.side_rays > 0)
-    side_detector_ = std::make_unique<LineDetector>(*network_, true);
+    side_detector_ = std::make_unique<LineDetector>(*network_, true, line_bodies);
   if (spec_.observation.lane_line_rays > 0)
-    lane_line_detector_ = std::make_unique<LineDetector>(*network_, false);
+    lane_line_detector_ = std::make_unique<LineDetector>(*network_, false, line_bodies);
   for (const StaticBox& b : spec_.static_boxes)
     static_obstacles_.push_back(Obstacle::box(b.x, b.y, b.heading, b.length, b.width));
   for (const Road& r : network_->roads()) {

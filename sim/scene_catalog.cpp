@@ -6,13 +6,20 @@
 #include <stdexcept>
 
 #include "common/config/config_error.h"
+#include "sim/scene_config.h"
 
 namespace copo::sim {
 namespace {
 
+struct Built {
+  std::shared_ptr<const RoadNetwork> network;
+  std::vector<StaticBox> static_boxes;
+};
+
 struct Registry {
   std::mutex mu;
-  std::map<std::string, SceneSpec> specs;  // networks filled in on first use
+  std::map<std::string, SceneSpec> specs;
+  std::map<std::pair<std::string, int>, Built> built;  // by scene and version, on first use
 };
 
 // Constructed on first use, so that registrations from any translation unit's static
@@ -51,18 +58,27 @@ std::vector<std::string> scene_names() {
   return names;
 }
 
-SceneSpec scene_spec(const std::string& name) {
+SceneSpec scene_spec(const std::string& name) { return scene_spec(name, kLatestRoadNetwork); }
+
+SceneSpec scene_spec(const std::string& name, int version) {
+  if (version < 1 || version > kLatestRoadNetwork)
+    throw ConfigError("scene.road_network_version", "must be in [1, " +
+                                                        std::to_string(kLatestRoadNetwork) +
+                                                        "] (got " + std::to_string(version) + ")");
   Registry& r = registry();
   {
     std::lock_guard<std::mutex> lock(r.mu);
     const auto it = r.specs.find(name);
     if (it != r.specs.end()) {
-      // Networks are immutable, so one shared copy per kind serves every scene instance.
-      SceneSpec& spec = it->second;
-      if (!spec.network) {
-        spec.network = spec.build_network();
-        if (spec.build_static_boxes) spec.static_boxes = spec.build_static_boxes(*spec.network);
+      // Networks are immutable, so one shared copy per kind and version serves every scene.
+      SceneSpec spec = it->second;
+      Built& b = r.built[{name, version}];
+      if (!b.network) {
+        b.network = spec.build_network(version);
+        if (spec.build_static_boxes) b.static_boxes = spec.build_static_boxes(*b.network);
       }
+      spec.network = b.network;
+      spec.static_boxes = b.static_boxes;
       return spec;
     }
   }

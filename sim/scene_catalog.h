@@ -46,11 +46,13 @@ struct SceneSpec {
   double speed_reward_weight = 0.1;      // default of reward.speed_weight
   bool allow_reverse = false;            // Parking Lot: negative throttle drives backwards
   bool metadrive_rules_variant = false;  // accepts tollgate_metadrive_rules
-  // Filled in by scene_spec(): the network is built once, on first use, and shared.
+  // Filled in by scene_spec() for the version asked for: each version's network is built once,
+  // on first use, and shared.
   std::shared_ptr<const RoadNetwork> network;
   std::vector<StaticBox> static_boxes;
-  // Set by the plug-in.
-  std::function<std::shared_ptr<const RoadNetwork>()> build_network;
+  // Set by the plug-in: the network of a version in [1, kLatestRoadNetwork]
+  // (sim/scene_config.h); a scene that a version does not change builds the same network.
+  std::function<std::shared_ptr<const RoadNetwork>(int version)> build_network;
   std::function<std::vector<StaticBox>(const RoadNetwork&)> build_static_boxes;  // optional
   // The scene's rule hooks for one Scene instance; empty: the generic rules.
   std::function<std::unique_ptr<SceneRules>(const SceneConfig&)> make_rules;
@@ -67,7 +69,9 @@ struct SceneRegistration {
 // The registered names, in their order.
 std::vector<std::string> scene_names();
 
-// Throws ConfigError on field "scene" for an unknown name.
-SceneSpec scene_spec(const std::string& name);
+// Throws ConfigError on field "scene" for an unknown name. `road_network_version`: see
+// kLatestRoadNetwork (sim/scene_config.h); ConfigError outside [1, kLatestRoadNetwork].
+SceneSpec scene_spec(const std::string& name, int road_network_version);
+SceneSpec scene_spec(const std::string& name);  // the latest network
 
 }  // namespace copo::sim

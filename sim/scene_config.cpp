@@ -29,7 +29,11 @@ T parse_number(const std::string& key, const std::string& text) {
 
 SceneConfig resolve_scene_config(const SceneConfig& in) {
   SceneConfig c = in;
-  const SceneSpec spec = scene_spec(c.scene);  // throws on an unknown name
+  require(c.road_network_version >= 1 && c.road_network_version <= kLatestRoadNetwork,
+          "road_network_version",
+          "must be in [1, " + std::to_string(kLatestRoadNetwork) + "] (got " +
+              std::to_string(c.road_network_version) + ")");
+  const SceneSpec spec = scene_spec(c.scene, c.road_network_version);  // throws on an unknown name
   if (c.num_agents == -1) c.num_agents = spec.default_agents;
   if (c.lidar_range == -1) c.lidar_range = spec.lidar_range;
   if (c.reward.speed_weight == -1) c.reward.speed_weight = spec.speed_reward_weight;

@@ -5,6 +5,13 @@
 
 namespace copo::sim {
 
+// The versions of the scenes' road networks; a saved run keeps the one it was trained on.
+//   1: as first built: merges and splits as one fanned road with broken lines, and the
+//      Roundabout's entry and exit arcs lined like its arms.
+//   2: MetaDrive 0.2.5's: merges and splits as separate curving lanes with no lines between
+//      them, and the Roundabout's entry and exit arcs without lines but the kerb.
+inline constexpr int kLatestRoadNetwork = 2;
+
 struct RewardConfig {
   double progress_weight = 1.0;  // per metre of progress along the reference lane
   double speed_weight = -1;      // times v_kmh / max_speed; -1: the scene's default (0.1,
@@ -64,6 +71,8 @@ struct SceneConfig {
   // A continuous line is touched when a chassis corner crosses its centre, instead of its body's
   // edge 0.0375 m before it (MetaDrive's line bodies are 0.075 m wide).
   bool line_contact_at_centre = false;
+  // The road networks' version (kLatestRoadNetwork above); older runs read 1.
+  int road_network_version = kLatestRoadNetwork;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:
   // they are seen and counted but are not learning agents).
   double idm_fraction = 0.0;

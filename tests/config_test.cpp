@@ -46,6 +46,11 @@ TEST(SceneConfig, InvalidValuesNameTheField) {
   c.lidar_range = 0;
   expect_config_error(c, "scene.lidar_range", "(0, 500]");
   c = {};
+  c.road_network_version = kLatestRoadNetwork + 1;
+  expect_config_error(c, "scene.road_network_version", "must be in [1, ");
+  c.road_network_version = 0;
+  expect_config_error(c, "scene.road_network_version", "(got 0)");
+  c = {};
   c.scene = "highway";
   expect_config_error(c, "scene", "unknown scene name 'highway'");
   c = {};

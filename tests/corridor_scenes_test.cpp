@@ -192,24 +192,38 @@ TEST(CorridorScenes, SideDetectorSeesTheRoadEdges) {
   const int entry = test::find_road(scene.network(), "east_entry");
   // Lane 1 of 4, centred: the yellow line is 1.5 lanes to the left, the white edge 2.5 to the
   // right. The side detector has 4 rays, starting 90 degrees right of the heading as
-  // MetaDrive's do: ray 0 points right, ray 2 left (50 m range).
+  // MetaDrive's do: ray 0 points right, ray 2 left (50 m range). The rays stop at the line
+  // bodies' near edge, 0.0375 m before the line.
+  constexpr double kBody = 0.0375;
   ManualSpawn spawn{entry, 1, 20.0, 0.0, 0.0, 0.0, -1};
   const StepResult& r = scene.reset(1, {&spawn, 1});
   const float* side = r.agents[0].obs;
-  EXPECT_NEAR(side[2] * 50.0, 1.5 * kLaneWidth, 1e-3);
-  EXPECT_NEAR(side[0] * 50.0, 2.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(side[2] * 50.0, 1.5 * kLaneWidth - kBody, 1e-3);
+  EXPECT_NEAR(side[0] * 50.0, 2.5 * kLaneWidth - kBody, 1e-3);
   // Lane-line detector (after the 4 side and 6 ego values, 20 m): the broken lines beside the
-  // lane are 1.75 m away on both sides.
+  // lane are 1.75 m away on both sides where a dash is: 10 m after the road's split (the 10 m
+  // lead-in road MetaDrive builds), on the dash at 9-10.5 m.
   const float* lines = side + 4 + 6;
-  EXPECT_NEAR(lines[0] * 20.0, 0.5 * kLaneWidth, 1e-3);
-  EXPECT_NEAR(lines[2] * 20.0, 0.5 * kLaneWidth, 1e-3);
-  // Old checkpoints' detectors (detectors_start_ahead) start straight ahead: ray 1 right.
+  EXPECT_NEAR(lines[0] * 20.0, 0.5 * kLaneWidth - kBody, 1e-3);
+  EXPECT_NEAR(lines[2] * 20.0, 0.5 * kLaneWidth - kBody, 1e-3);
+  // Between two dashes (2.6 m after one starts) the rays pass through every broken line (their
+  // dashes are in step across the road) to the white edge and the yellow line.
+  ManualSpawn gap = spawn;
+  gap.s = 21.6;
+  Scene other(lone_config("bottleneck"));
+  const float* gap_lines = other.reset(1, {&gap, 1}).agents[0].obs + 4 + 6;
+  EXPECT_NEAR(gap_lines[0] * 20.0, 2.5 * kLaneWidth - kBody, 1e-3);
+  EXPECT_NEAR(gap_lines[2] * 20.0, 1.5 * kLaneWidth - kBody, 1e-3);
+  // Old checkpoints' detectors (detectors_start_ahead) start straight ahead: ray 1 right; and
+  // with the first road network they see solid lines of no width.
   SceneConfig legacy = lone_config("bottleneck");
   legacy.detectors_start_ahead = true;
+  legacy.road_network_version = 1;
   Scene old(legacy);
-  const float* old_side = old.reset(1, {&spawn, 1}).agents[0].obs;
+  const float* old_side = old.reset(1, {&gap, 1}).agents[0].obs;
   EXPECT_NEAR(old_side[1] * 50.0, 2.5 * kLaneWidth, 1e-3);
   EXPECT_NEAR(old_side[3] * 50.0, 1.5 * kLaneWidth, 1e-3);
+  EXPECT_NEAR(old_side[4 + 6 + 1] * 20.0, 0.5 * kLaneWidth, 1e-3);
 }
 
 }  // namespace

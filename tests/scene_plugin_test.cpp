@@ -63,7 +63,7 @@ SceneSpec test_corridor_spec() {
   spec.default_agents = 16;
   spec.observation.rule_values = 1;
   spec.observation_size = 92;
-  spec.build_network = build_test_corridor;
+  spec.build_network = [](int) { return build_test_corridor(); };
   spec.make_rules = [](const SceneConfig&) { return std::make_unique<SlowZoneRules>(); };
   return spec;
 }

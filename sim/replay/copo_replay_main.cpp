@@ -8,6 +8,7 @@
 #include "sim/replay/metadrive_trace.h"
 #include "sim/replay/trace_replay.h"
 #include "sim/scene_catalog.h"
+#include "sim/scene_config.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a MetaDrive trace in our scene and compare, or dump our geometry"};
@@ -37,7 +38,11 @@ int main(int argc, char** argv) {
   try {
     copo::sim::scene_spec(scene);  // a clear error for an unknown scene
     if (geometry) {
-      std::printf("%s\n", copo::sim::replay::geometry_json(scene).c_str());
+      copo::sim::SceneConfig config;  // --set road_network_version=1: the network as it was
+      config.scene = scene;
+      for (const auto& kv : options.overrides) copo::sim::apply_scene_override(config, kv);
+      std::printf("%s\n",
+                  copo::sim::replay::geometry_json(config).c_str());
       return 0;
     }
     if (trace_path.empty()) {

@@ -27,8 +27,9 @@ const char* line_name(LineType t) {
 
 }  // namespace
 
-std::string geometry_json(const std::string& scene) {
-  const SceneSpec spec = scene_spec(scene);
+std::string geometry_json(const SceneConfig& config) {
+  const std::string& scene = config.scene;
+  const SceneSpec spec = scene_spec(scene, config.road_network_version);
   const RoadNetwork& net = *spec.network;
   std::string s = "{\"scene\": \"" + scene + "\", \"lanes\": [";
   char buf[512];
@@ -73,7 +74,7 @@ std::string geometry_json(const std::string& scene) {
   }
   s += "], \"spawn_slots\": [";
   bool first_slot = true;
-  for (const SpawnSlot& slot : net.spawn_slots()) {
+  for (const SpawnSlot& slot : net.spawn_slots(config.spawn_slots_from_road_start)) {
     const Lane& lane = net.road(slot.road).lanes[slot.lane];
     const Vec2 p = lane.position(slot.s);
     const Pose2 md = to_metadrive(p.x, p.y, lane.heading_at(slot.s));

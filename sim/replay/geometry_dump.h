@@ -4,8 +4,12 @@
 // slots. tests/fidelity/geometry_check.py matches it against MetaDrive's geometry dump.
 #include <string>
 
+#include "sim/scene_config.h"
+
 namespace copo::sim::replay {
 
-std::string geometry_json(const std::string& scene);
+// Our network of config.scene (its road_network_version, and its spawn slots as
+// spawn_slots_from_road_start says) in MetaDrive's frame, as JSON.
+std::string geometry_json(const SceneConfig& config);
 
 }  // namespace copo::sim::replay

@@ -2,12 +2,15 @@
 // a single-lane neck 80-100, widening 100-120 (1 -> 4) and exit 120-180. Same frame as the
 // other scenes: forward traffic along +x below the centre line y = -1.75; the opposite
 // direction meets the same sections in reverse (the layout is symmetric about x = 90).
+// Road network version 2 (MetaDrive's): lane 0 goes straight through the narrowing and the
+// widening with no line on its right, and lanes 1-3 merge and split as S-curves of their own
+// without lines; version 1: one fanned road with broken lines.
 #include "sim/scene_catalog.h"
 #include "sim/scenes/corridor.h"
 
 namespace copo::sim {
 
-static std::shared_ptr<const RoadNetwork> build_bottleneck() {
+static std::shared_ptr<const RoadNetwork> build_bottleneck(int version) {
   auto net = std::make_shared<RoadNetwork>("bottleneck");
   const auto Y = LineType::kContinuousYellow;
   const auto W = LineType::kContinuousWhite;
@@ -18,12 +21,20 @@ static std::shared_ptr<const RoadNetwork> build_bottleneck() {
     auto x = [&](double along) { return dir > 0 ? along : 180.0 - along; };
     CorridorBuilder c(*net, dir, dir > 0 ? "east_" : "west_");
     const int entry = c.section("entry", x(0), x(60), four, four, Y, B, W);
-    c.section("narrow", x(60), x(80), four, merged, Y, B, W);
-    c.section("neck", x(80), x(100), one, one, Y, B, W);
-    c.section("widen", x(100), x(120), merged, four, Y, B, W);
+    if (version >= 2) {
+      c.shift("narrow", x(60), x(80), 1, {{1, 0}, {2, 0}, {3, 0}}, Y, W);
+      c.section("neck", x(80), x(100), one, one, Y, B, W);
+      c.shift("widen", x(100), x(120), 1, {{0, 1}, {0, 2}, {0, 3}}, Y, W);
+    } else {
+      c.section("narrow", x(60), x(80), four, merged, Y, B, W);
+      c.section("neck", x(80), x(100), one, one, Y, B, W);
+      c.section("widen", x(100), x(120), merged, four, Y, B, W);
+    }
     const int exit = c.section("exit", x(120), x(180), four, four, Y, B, W);
     net->mutable_road(entry).spawn = true;
-    if (dir > 0) net->mutable_road(entry).spawn_from = 10.0;  // from the origin (spawn_from)
+    // MetaDrive's 10 m lead-in road at the origin (spawn_from, line_split).
+    if (dir > 0) net->mutable_road(entry).spawn_from = net->mutable_road(entry).line_split = 10.0;
+    if (dir < 0) net->mutable_road(exit).line_split = 50.0;
     net->mutable_road(exit).destination = true;
   }
   net->finalize();

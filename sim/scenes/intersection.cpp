@@ -92,7 +92,7 @@ SceneSpec intersection_spec() {
   spec.order = 1;
   spec.default_agents = 30;
   spec.observation_size = 91;
-  spec.build_network = build_intersection;
+  spec.build_network = [](int) { return build_intersection(); };  // the same in every version
   return spec;
 }
 

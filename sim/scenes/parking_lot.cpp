@@ -248,7 +248,7 @@ SceneSpec parking_lot_spec() {
   // aisle and the spaces are crossed on the way in and out.
   spec.white_line_out_of_road = false;
   spec.allow_reverse = true;
-  spec.build_network = build_parking_lot;
+  spec.build_network = [](int) { return build_parking_lot(); };  // the same in every version
   spec.make_rules = [](const SceneConfig&) { return std::make_unique<ParkingLotRules>(); };
   return spec;
 }

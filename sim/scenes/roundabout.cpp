@@ -31,11 +31,16 @@ Vec2 ring_centre(Pose entry_end, Pose next_entry_end) {
 
 }  // namespace
 
-static std::shared_ptr<const RoadNetwork> build_roundabout() {
+static std::shared_ptr<const RoadNetwork> build_roundabout(int version) {
   const double w = kLaneWidth;
   const auto W = LineType::kContinuousWhite;
   const auto Y = LineType::kContinuousYellow;
   const auto B = LineType::kBroken;
+  const auto N = LineType::kNone;
+  // MetaDrive's entry and exit arcs have no lines but the kerb on their right, and its ring's
+  // outer lane a broken line where the exits leave it (version 2); version 1 lined them.
+  const bool md = version >= 2;
+  const LineType arc_left = md ? N : W, arc_between = md ? N : B, ring_b_right = md ? B : W;
 
   // Quarter 0 start poses of lane 0, found by driving the pen along the spec's chain.
   const Pose arm_in0{{0.0, -1.75 - 0.5 * w}, 0.0};
@@ -63,13 +68,13 @@ static std::shared_ptr<const RoadNetwork> build_roundabout() {
     const double a = 0.5 * kPi * k;
     const std::string arm = kArmNames[k];
     auto make = [&](const std::string& name, Pose start, auto build, LineType left, LineType right,
-                    bool sidewalk) {
+                    bool sidewalk, LineType between = LineType::kBroken) {
       const Pose s = rotate_about(start, centre, a);
       RoadPen pen(s.p, s.heading, 2, w);
       Road road;
       road.name = name;
       road.lanes = build(pen);
-      set_lines(road.lanes, left, B, right);
+      set_lines(road.lanes, left, between, right);
       road.sidewalk_right = sidewalk;
       road.arm = k;
       return road;
@@ -84,13 +89,16 @@ static std::shared_ptr<const RoadNetwork> build_roundabout() {
     r_out.destination = true;
     arm_out[k] = net->add_road(std::move(r_out));
     entry[k] = net->add_road(make(
-        arm + "_entry", entry0, [](RoadPen& p) { return p.arc(13.5, 70, -1); }, W, W, true));
+        arm + "_entry", entry0, [](RoadPen& p) { return p.arc(13.5, 70, -1); }, arc_left, W, true,
+        arc_between));
     ring_a[k] = net->add_road(make(
         arm + "_ring_a", ring_a0, [](RoadPen& p) { return p.arc(37.0, 50, +1); }, W, W, false));
     exit[k] = net->add_road(make(
-        arm + "_exit", split0, [](RoadPen& p) { return p.arc(13.5, 70, -1); }, W, W, true));
+        arm + "_exit", split0, [](RoadPen& p) { return p.arc(13.5, 70, -1); }, arc_left, W, true,
+        arc_between));
     ring_b[k] = net->add_road(make(
-        arm + "_ring_b", split0, [](RoadPen& p) { return p.arc(31.09, 40, +1); }, W, W, false));
+        arm + "_ring_b", split0, [](RoadPen& p) { return p.arc(31.09, 40, +1); }, W, ring_b_right,
+        false));
   }
   for (int k = 0; k < 4; ++k) {
     // Traffic on the ring has the right of way over entering traffic.

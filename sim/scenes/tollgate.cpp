@@ -14,38 +14,62 @@ namespace {
 constexpr double kLength = 222.0;
 constexpr int kTollBlock = 0;  // the zone of the booth sections
 
-std::shared_ptr<const RoadNetwork> build_tollgate() {
+// Road network version 2 (MetaDrive's): lanes 0-2 go straight through the widening and the
+// narrowing with no lines between them, and lanes 3-7 open out of lane 2 and close into it as
+// S-curves of their own without lines; version 1: one fanned road with broken lines.
+std::shared_ptr<const RoadNetwork> build_tollgate(int version) {
   auto net = std::make_shared<RoadNetwork>("tollgate");
   const auto Y = LineType::kContinuousYellow;
   const auto W = LineType::kContinuousWhite;
   const auto B = LineType::kBroken;
   const std::vector<double> three{0, 1, 2}, eight{0, 1, 2, 3, 4, 5, 6, 7};
   const std::vector<double> fanned{0, 1, 2, 2, 2, 2, 2, 2};  // lanes 3-7 open out of lane 2
+  const std::vector<std::pair<int, int>> open{{2, 3}, {2, 4}, {2, 5}, {2, 6}, {2, 7}};
+  const std::vector<std::pair<int, int>> close{{3, 2}, {4, 2}, {5, 2}, {6, 2}, {7, 2}};
+  const bool md = version >= 2;
   // Both directions share the sections in x (the booths stand at x = 112 for both), so the
   // opposite direction meets them in reverse: it widens over 152-117 and narrows over 105-70.
   {
     CorridorBuilder c(*net, +1, "east_");
     const int entry = c.section("entry", 0, 70, three, three, Y, B, W);
-    c.section("widen", 70, 105, fanned, eight, Y, B, W);
+    if (md) {
+      c.shift("widen", 70, 105, 3, open, Y, W);
+    } else {
+      c.section("widen", 70, 105, fanned, eight, Y, B, W);
+    }
     c.section("approach", 105, 107, eight, eight, Y, B, W);
     const int block = c.section("toll_block", 107, 117, eight, eight, Y, W, W);
-    c.section("narrow", 117, 152, eight, fanned, Y, B, W);
+    if (md) {
+      c.shift("narrow", 117, 152, 3, close, Y, W);
+    } else {
+      c.section("narrow", 117, 152, eight, fanned, Y, B, W);
+    }
     const int exit = c.section("exit", 152, kLength, three, three, Y, B, W);
     net->mutable_road(entry).spawn = true;
-    net->mutable_road(entry).spawn_from = 10.0;  // from the origin (RoadNetwork: spawn_from)
+    // MetaDrive's 10 m lead-in road at the origin (Road: spawn_from, line_split).
+    net->mutable_road(entry).spawn_from = net->mutable_road(entry).line_split = 10.0;
     net->mutable_road(exit).destination = true;
     net->mutable_road(block).zone = kTollBlock;
   }
   {
     CorridorBuilder c(*net, -1, "west_");
     const int entry = c.section("entry", kLength, 152, three, three, Y, B, W);
-    c.section("widen", 152, 117, fanned, eight, Y, B, W);
+    if (md) {
+      c.shift("widen", 152, 117, 3, open, Y, W);
+    } else {
+      c.section("widen", 152, 117, fanned, eight, Y, B, W);
+    }
     const int block = c.section("toll_block", 117, 107, eight, eight, Y, W, W);
     c.section("approach", 107, 105, eight, eight, Y, B, W);
-    c.section("narrow", 105, 70, eight, fanned, Y, B, W);
+    if (md) {
+      c.shift("narrow", 105, 70, 3, close, Y, W);
+    } else {
+      c.section("narrow", 105, 70, eight, fanned, Y, B, W);
+    }
     const int exit = c.section("exit", 70, 0, three, three, Y, B, W);
     net->mutable_road(entry).spawn = true;
     net->mutable_road(exit).destination = true;
+    net->mutable_road(exit).line_split = 60.0;  // the lead-in road's other direction
     net->mutable_road(block).zone = kTollBlock;
   }
   net->finalize();

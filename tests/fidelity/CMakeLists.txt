@@ -9,11 +9,8 @@ endif()
 # Gaps the harness has found and not yet closed (docs/fidelity.md lists them with their causes):
 # labelled fidelity_gap, which the README's test command leaves out, so that they stay visible
 # (ctest -L fidelity_gap) without failing every build.
-set(FIDELITY_GAPS
-  fidelity_obs_tollgate fidelity_obs_bottleneck fidelity_obs_parking_lot
-  fidelity_endings_parking_lot
-  fidelity_geometry_roundabout fidelity_geometry_tollgate fidelity_geometry_bottleneck
-  fidelity_geometry_parking_lot)
+set(FIDELITY_GAPS fidelity_obs_parking_lot fidelity_endings_parking_lot
+                  fidelity_geometry_parking_lot)
 
 add_test(NAME fidelity_dynamics
          COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
@@ -66,5 +63,6 @@ endforeach()
 add_test(NAME fidelity_authors_policies
          COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/authors_check.py
                  --copo-eval $<TARGET_FILE:copo_eval> --exports ${PROJECT_SOURCE_DIR}/tests/data/authors
-                 --metadrive ${FIDELITY_DATA}/authors_policies_in_metadrive.csv)
+                 --metadrive ${FIDELITY_DATA}/authors_policies_in_metadrive.csv
+                 --set road_network_version=2)
 set_tests_properties(fidelity_authors_policies PROPERTIES LABELS "fidelity;long" TIMEOUT 900)

@@ -23,6 +23,10 @@ def main():
     ap.add_argument("--metadrive", required=True)
     ap.add_argument("--episodes", type=int, default=20)
     ap.add_argument("--tol", type=float, default=0.05)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a config field for the evaluation (repeatable): the exports' saved "
+                         "scene settings predate some of MetaDrive's rules, e.g. "
+                         "road_network_version=2 evaluates them in the latest networks")
     ap.add_argument("policies", nargs="*",
                     default=["copo_inter", "ippo_inter", "ccppo_inter", "copo_round", "ippo_round",
                              "ccppo_round"])
@@ -37,7 +41,8 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "eval.csv")
             subprocess.run([a.copo_eval, "--policy", os.path.join(a.exports, name + ".bin"),
-                            "--episodes", str(a.episodes), "--csv", out], check=True,
+                            "--episodes", str(a.episodes), "--csv", out]
+                           + [x for kv in a.set for x in ("--set", kv)], check=True,
                            capture_output=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
             ours = next(csv.DictReader(open(out)))
         rows = md[name]

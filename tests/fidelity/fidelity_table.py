@@ -8,9 +8,11 @@ import argparse
 import json
 import os
 import subprocess
+import sys
 
 LEGACY = ["spawn_at_rest=true", "lidar_sees_every_height=true", "detectors_start_ahead=true",
-          "spawn_slots_from_road_start=true", "uniform_vehicles=true", "line_contact_at_centre=true"]
+          "spawn_slots_from_road_start=true", "uniform_vehicles=true", "line_contact_at_centre=true",
+          "road_network_version=1"]
 SCENES = [("intersection", "intersection"), ("roundabout", "roundabout"), ("tollgate", "tollgate"),
           ("bottleneck", "bottleneck"), ("parking_lot", "parkinglot")]
 
@@ -60,6 +62,24 @@ def main():
     print("Dynamics: the worst of the single-vehicle traces (the two scenes share the first road); "
           "observations: the worst block error at step 0 over both multi-agent seeds; done "
           "agreement: seed 0 / seed 1.")
+    print()
+    check = os.path.join(os.path.dirname(os.path.abspath(__file__)), "geometry_check.py")
+    print("| scene | | MetaDrive lanes | matched | centre / width error (m) | unmatched: line types / "
+          "no lane of ours | spawn slots matched |")
+    print("|---|---|---|---|---|---|---|")
+    for ours, md in SCENES:
+        for label, legacy in (("before", True), ("after", False)):
+            args = [sys.executable, check, "--copo-replay", a.copo_replay, "--scene", ours,
+                    "--metadrive", os.path.join(a.data, "geometry", md + ".json.gz")]
+            for kv in LEGACY if legacy else []:
+                args += ["--set", kv]
+            g = json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
+            no_lane = g["unmatched"] - g["line_type_mismatches"]
+            slots = g["metadrive_spawn_slots"] - g["spawn_slots_unmatched"]
+            print("| %s | %s | %d | %d | %.3f / %.3f | %d / %d | %d of %d |" % (
+                ours if label == "before" else "", label, g["metadrive_lanes"], g["matched"],
+                g["center_err_max_m"], g["width_err_max_m"], g["line_type_mismatches"], no_lane,
+                slots, g["metadrive_spawn_slots"]))
 
 
 if __name__ == "__main__":

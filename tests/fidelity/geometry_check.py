@@ -78,11 +78,15 @@ def main():
     ap.add_argument("--slot-tol", type=float, default=0.05)
     ap.add_argument("--check", action="store_true", help="exit 1 unless everything matches")
     ap.add_argument("--details", action="store_true", help="list every lane's match")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scene setting for our network, e.g. road_network_version=1 (repeatable)")
     a = ap.parse_args()
 
     md = load_json(a.metadrive)
-    ours = json.loads(subprocess.run([a.copo_replay, "--scene", a.scene, "--geometry"],
-                                     check=True, capture_output=True, text=True).stdout)
+    args = [a.copo_replay, "--scene", a.scene, "--geometry"]
+    for kv in a.set:
+        args += ["--set", kv]
+    ours = json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
     lanes = []
     unmatched = []
     worst_center = 0.0
