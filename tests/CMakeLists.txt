@@ -148,3 +148,7 @@ set_tests_properties(link_watch PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 add_subdirectory(fidelity)
 # The campaign tables' statistics (Welch's degrees of freedom, Student's t p values).
 add_test(NAME campaign_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_stats_test.py)
+# The include rules between the top-level folders (common -> sim -> idl -> actor -> learner: no
+# include points up a floor; sim/ includes nothing of DDS or learning).
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES TIMEOUT 60)
