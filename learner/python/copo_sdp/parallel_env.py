@@ -1,8 +1,27 @@
-"""The scenes as a PettingZoo-style parallel environment (the Parallel API, dynamic agents)."""
+"""The scenes as a PettingZoo parallel environment (the Parallel API, dynamic agents).
+
+When PettingZoo is importable, ParallelEnv is a subclass of ``pettingzoo.ParallelEnv``; without
+it (Debian packages neither PettingZoo nor Gymnasium), of a base with the same attributes and
+methods, so that code written against PettingZoo runs the same either way.
+"""
 import numpy as np
 
 from . import _core
 from .spaces import Box
+
+try:
+    from pettingzoo import ParallelEnv as _Base
+except ImportError:
+
+    class _Base:
+        """What ``pettingzoo.ParallelEnv`` defines that ParallelEnv does not override."""
+
+        def __str__(self):
+            return self.metadata.get("name", type(self).__name__)
+
+        @property
+        def unwrapped(self):
+            return self
 
 TERMINATIONS = _core.termination_names()  # none, success, crash, out_of_road, max_step
 _MAX_STEP = TERMINATIONS.index("max_step")
@@ -31,7 +50,7 @@ def check_action(agent, action):
     return x
 
 
-class ParallelEnv:
+class ParallelEnv(_Base):
     """One scene. Agents are named ``agent{id}`` by their never-reused per-episode ids; they
     appear when their vehicle spawns and leave ``agents`` the step after they end (success,
     crash, out of road: terminated; a step limit: truncated).
@@ -41,6 +60,7 @@ class ParallelEnv:
     reward.success_reward, ...
     """
 
+    # "human" is not offered: render() returns the picture as an array (rgb_array).
     metadata = {"render_modes": ["rgb_array"], "name": "copo_sdp_v0", "is_parallelizable": True,
                 "render_fps": 10}
 
@@ -143,7 +163,9 @@ class ParallelEnv:
         return [f"agent{i}" for i in self._scene.agents_within(int(agent[5:]), radius)]
 
     def state(self):
-        raise NotImplementedError("no global state; use the observations")
+        raise NotImplementedError(
+            f"state() is not defined for {self.metadata['name']}: the agents' number changes, "
+            "so there is no fixed-size global state; use the observations and infos")
 
     def close(self):
         pass

@@ -1,13 +1,18 @@
-"""A Gymnasium-style Box space, without depending on Gymnasium (not a Debian package).
+"""The spaces: ``gymnasium.spaces.Box`` when Gymnasium is importable, else a compatible Box.
 
-It has the attributes and methods that Gymnasium and PettingZoo's tests use: shape, dtype, low,
-high, sample(), contains(), seed(); users with Gymnasium can convert with
-``gymnasium.spaces.Box(space.low, space.high, dtype=space.dtype)``.
+Gymnasium is not a Debian package, so it is not a dependency. Without it, ``CompatBox`` has the
+attributes and methods that Gymnasium and PettingZoo's tests use: shape, dtype, low, high,
+sample(), contains(), seed(), the same constructor.
 """
 import numpy as np
 
+try:  # the space class every RL library checks with isinstance
+    from gymnasium.spaces import Box as _GymnasiumBox
+except ImportError:
+    _GymnasiumBox = None
 
-class Box:
+
+class CompatBox:
     def __init__(self, low, high, shape, dtype=np.float32, seed=None):
         self.shape = tuple(shape)
         self.dtype = np.dtype(dtype)
@@ -33,5 +38,8 @@ class Box:
         return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
 
     def __eq__(self, other):
-        return (isinstance(other, Box) and self.shape == other.shape and self.dtype == other.dtype
+        return (isinstance(other, CompatBox) and self.shape == other.shape and self.dtype == other.dtype
                 and np.array_equal(self.low, other.low) and np.array_equal(self.high, other.high))
+
+
+Box = _GymnasiumBox if _GymnasiumBox is not None else CompatBox
