@@ -26,19 +26,19 @@ target_link_libraries(copo_learner PRIVATE copo_learner_runtime CLI11::CLI11)
 add_library(copo_run_monitor STATIC run_monitor.cpp)
 target_include_directories(copo_run_monitor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(copo_run_monitor PUBLIC copo_idl copo_dds)
-add_executable(copo_monitor copo_monitor_main.cpp)
+add_executable(copo_monitor copo_monitor_main.cpp monitor_options.cpp)
 target_link_libraries(copo_monitor PRIVATE copo_run_monitor copo_common CLI11::CLI11)
 
 # Evaluation of trained populations (success, crash, ... per episode; mixed with IDM vehicles).
 add_library(copo_population_eval STATIC population_eval.cpp)
 target_link_libraries(copo_population_eval PUBLIC copo_learner_core copo_render_lib)
 
-add_executable(copo_eval copo_eval_main.cpp)
+add_executable(copo_eval copo_eval_main.cpp eval_options.cpp)
 target_link_libraries(copo_eval PRIVATE copo_population_eval CLI11::CLI11)
 add_executable(copo_render copo_render_main.cpp)
 target_link_libraries(copo_render PRIVATE copo_population_eval CLI11::CLI11)
 
-add_executable(copo_export copo_export_main.cpp)
+add_executable(copo_export copo_export_main.cpp export_options.cpp export_files.cpp)
 target_link_libraries(copo_export PRIVATE copo_learner_core CLI11::CLI11)
 
 # Learning curves from progress.csv files (no simulator), and their charts (PNG).

@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <thread>
 
-#include "common/dds/dds_flags.h"
 #include "common/dds/topics.h"
 #include "common/logging.h"
 #include "common/stop_signal.h"
 #include "idl/copoPubSubTypes.h"
+#include "learner/monitor_options.h"
 #include "learner/run_monitor.h"
 
 int main(int argc, char** argv) {
@@ -21,24 +21,8 @@ int main(int argc, char** argv) {
   using namespace std::chrono_literals;
   using Clock = std::chrono::steady_clock;
   CLI::App app{"Live read-only view of a run: the learner and its actors, from their heartbeats"};
-  std::string run_id, log_level = "warn";
-  double actor_timeout = 3.0;
-  double wait_s = 3.0;
-  bool json = false, once = false;
-  copo::dds::DdsFlags dds;
-  app.add_option("--run-id", run_id, "the run's id (its DDS partition)")->required();
-  app.add_option("--actor-timeout", actor_timeout, "seconds without a heartbeat: gone")
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--json", json, "one JSON line per second instead of the terminal view");
-  app.add_flag("--once", once,
-               "one snapshot once the learner and the actors it counts alive are heard (at "
-               "most --wait s without a learner, 3 s more with), then exit");
-  app.add_option("--wait", wait_s,
-                 "--once: seconds to wait for the learner's first heartbeat (default 3; "
-                 "discovery takes longer on a loaded machine)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--log-level", log_level, "log level (stderr; default warn)");
-  copo::dds::add_dds_flags(app, dds);
+  L::MonitorOptions o;
+  L::add_monitor_options(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,35 +31,35 @@ int main(int argc, char** argv) {
   try {
     // Logs to stderr: stdout carries the view (or JSON lines for scripts).
     spdlog::set_default_logger(spdlog::stderr_color_mt("copo_monitor"));
-    copo::init_logging(log_level);
-    copo::dds::DdsOptions o = copo::dds::resolve_dds_flags(dds, "monitor");
-    o.partition = run_id;
-    L::RunMonitor monitor(run_id, std::chrono::milliseconds(std::lround(actor_timeout * 1e3)));
-    copo::dds::DdsNode node(o);  // after the monitor: its listener outlives the node
+    copo::init_logging(o.log_level);
+    copo::dds::DdsOptions dds_options = copo::dds::resolve_dds_flags(o.dds, "monitor");
+    dds_options.partition = o.run_id;
+    L::RunMonitor monitor(o.run_id, std::chrono::milliseconds(std::lround(o.actor_timeout * 1e3)));
+    copo::dds::DdsNode node(dds_options);  // after the monitor: its listener outlives the node
     node.create_reader(
         node.topic(copo::dds::kHeartbeatTopic,
                    eprosima::fastdds::dds::TypeSupport(new copo::wire::HeartbeatPubSubType())),
         copo::dds::TopicKind::kStatus, &monitor);
     copo::install_stop_handlers();
-    const bool clear_screen = !json && !once && ::isatty(STDOUT_FILENO);
+    const bool clear_screen = !o.json && !o.once && ::isatty(STDOUT_FILENO);
     const auto start = Clock::now();
-    const auto wait = std::chrono::milliseconds(std::lround(wait_s * 1e3));
+    const auto wait = std::chrono::milliseconds(std::lround(o.wait_s * 1e3));
     auto next = start + 1s;
     while (!copo::stop_requested()) {
       std::this_thread::sleep_for(50ms);
       const auto now = Clock::now();
       // --once: when the run is heard whole, or at the deadline; else once a second.
-      const bool due = once
+      const bool due = o.once
                            ? monitor.heard_whole_run(now, 1500ms) ||
                                  now - start >= (monitor.view(now).learner.heard ? wait + 3s : wait)
                            : now >= next;
       if (!due) continue;
       next += 1s;
       const L::RunView v = monitor.view(now);
-      const std::string text = json ? L::render_json(v) + "\n" : L::render_text(v);
+      const std::string text = o.json ? L::render_json(v) + "\n" : L::render_text(v);
       std::fputs(((clear_screen ? "\033[H\033[2J" : "") + text).c_str(), stdout);
       std::fflush(stdout);
-      if (once) break;
+      if (o.once) break;
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "copo_monitor: error: %s\n", e.what());
