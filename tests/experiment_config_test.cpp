@@ -91,8 +91,9 @@ TEST(ExperimentConfig, ShippedConfigsLoad) {
   }
   // 5 scenes x 6 algorithms, CoPO per-sample on 3, authors-code on 2 + IPO, the Tollgate's
   // MetaDrive rules for CoPO and IPO, the 40 m-radius ablation on the Intersection and the
-  // Roundabout, and the Roundabout's authors-code IPO control.
-  EXPECT_EQ(loaded, 41);
+  // Roundabout, the Roundabout's authors-code IPO control, and CoPO and IPO on road network
+  // version 2 in the Roundabout, the Tollgate and the Bottleneck.
+  EXPECT_EQ(loaded, 47);
 }
 
 // Each ablation differs from the paper preset's config in the neighbourhood radius only.

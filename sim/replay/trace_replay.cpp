@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "sim/replay/metadrive_frame.h"
@@ -74,14 +75,30 @@ bool reason_matches(const std::string& reasons, const std::string& ours) {
 // Where a MetaDrive pose lies on our network, as a hand placement (nullopt: on no lane).
 std::optional<ManualSpawn> placement(const RoadNetwork& net, const TraceRow& r) {
   const Pose2 p = from_metadrive(r.x, r.y, r.heading);
-  const LaneRef ref = net.locate({p.x, p.y});
-  if (!ref.valid()) return std::nullopt;
-  const Lane& lane = net.road(ref.road).lanes[ref.lane];
+  // Of the lanes under the pose, the one its heading follows (a parking space's way in and way
+  // out are the same strip in opposite directions), then the nearest centre.
+  int best_road = -1, best_lane = -1;
+  LaneCoord best_coord;
+  double best_key = std::numeric_limits<double>::infinity();
+  for (const Road& road : net.roads()) {
+    for (size_t k = 0; k < road.lanes.size(); ++k) {
+      const Lane& lane = road.lanes[k];
+      const LaneCoord c = lane.local({p.x, p.y});
+      if (!lane.contains(c)) continue;
+      const double dh =
+          std::abs(wrap_angle(p.heading - lane.heading_at(std::clamp(c.s, 0.0, lane.length()))));
+      const double key = (dh > 0.5 * kPi ? 100.0 : 0.0) + std::abs(c.l);
+      if (key < best_key)
+        best_key = key, best_road = road.id, best_lane = static_cast<int>(k), best_coord = c;
+    }
+  }
+  if (best_road < 0) return std::nullopt;
+  const Lane& lane = net.road(best_road).lanes[best_lane];
   ManualSpawn m;
-  m.road = ref.road;
-  m.lane = ref.lane;
-  m.s = ref.coord.s;
-  m.l = ref.coord.l;
+  m.road = best_road;
+  m.lane = best_lane;
+  m.s = best_coord.s;
+  m.l = best_coord.l;
   m.heading_offset = wrap_angle(p.heading - lane.heading_at(std::clamp(m.s, 0.0, lane.length())));
   m.speed = r.speed_kmh / 3.6;
   m.engine_force = r.max_engine_force;
@@ -91,13 +108,16 @@ std::optional<ManualSpawn> placement(const RoadNetwork& net, const TraceRow& r) 
 
 // The trace does not record destinations: take the reachable one whose navigation values
 // (the next checkpoints) best match the agent's first observation in MetaDrive.
+// `taken`: destinations that only one agent may hold (a parking space) and an agent placed
+// before holds.
 int infer_destination(Scene& probe, const ManualSpawn& m, const TraceRow& r,
-                      const BlockError* navigation) {
+                      const BlockError* navigation, const std::set<int>& taken) {
   const auto& candidates = probe.network().reachable_destinations(m.road);
   if (!navigation || r.obs.empty() || candidates.empty()) return -1;
   int best = -1;
   double best_err = std::numeric_limits<double>::infinity();
   for (int d : candidates) {
+    if (taken.count(d)) continue;
     ManualSpawn c = m;
     c.destination = d;
     try {
@@ -194,13 +214,14 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
     if (b.name == "navigation") navigation = &b;
 
   // A trace row's agent as a placement of ours (nullopt, counted, when on none of our lanes).
+  std::set<int> taken;  // the parking spaces the initial agents head for, one agent each
   auto spawn_for = [&](const TraceRow& r) {
     auto m = placement(scene.network(), r);
     if (!m) {
       ++rep.unplaced;
       return m;
     }
-    m->destination = infer_destination(probe, *m, r, navigation);
+    m->destination = infer_destination(probe, *m, r, navigation, taken);
     if (c.uniform_vehicles) m->engine_force = m->brake_force = 0;  // the scene's fixed forces
     return m;
   };
@@ -212,9 +233,12 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
     const TraceRow& r = trace.rows[i];
     auto m = spawn_for(r);
     if (!m) continue;
+    if (m->destination >= 0 && scene.network().road(m->destination).zone_entry)
+      taken.insert(m->destination);
     spawns.push_back(*m);
     placed_rows.push_back(&r);
   }
+  taken.clear();  // respawns: the scene's own rules refuse a space held (counted as unplaced)
   const StepResult& r0 = scene.reset(0, spawns);
   for (size_t k = 0; k < placed_rows.size(); ++k) {
     id_of[placed_rows[k]->agent] = r0.agents[k].id;

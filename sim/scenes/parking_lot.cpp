@@ -24,7 +24,83 @@ constexpr double kSpaceLength = 8.0;
 
 }  // namespace
 
-static std::shared_ptr<const RoadNetwork> build_parking_lot() {
+void add_parking_t_junction(RoadNetwork& network, int aisle_end, int aisle_start, int west_in,
+                            int west_out, bool metadrive_lines) {
+  RoadNetwork* net = &network;
+  const double w = kLaneWidth;
+  const auto Y = LineType::kContinuousYellow;
+  const auto W = LineType::kContinuousWhite;
+  const auto B = LineType::kBroken;
+  const auto N = LineType::kNone;
+  auto add = [&](const std::string& name, std::vector<Lane> lanes, LineType left, LineType right,
+                 bool sidewalk) {
+    Road r;
+    r.name = name;
+    r.lanes = std::move(lanes);
+    set_lines(r.lanes, left, B, right);
+    r.sidewalk_right = sidewalk;
+    return net->add_road(std::move(r));
+  };
+  auto straight = [&](Vec2 a, Vec2 b) {
+    return std::vector<Lane>{Lane::straight_between(a, b, w)};
+  };
+  auto arc = [&](Vec2 start, double heading, double radius, double sweep_deg, int turn) {
+    RoadPen pen(start, heading, 1, w);
+    return pen.arc(radius, sweep_deg, turn);
+  };
+  // T-junction: the aisle meets a north-south road of 10 m arms; box x in [42.5, 66].
+  const double cx = 54.25, cy = -1.75, half = 11.75;
+  const double x_south_lane = cx - 0.5 * w, x_north_lane = cx + 0.5 * w;  // southbound / northbound
+  const int north_in = add(
+      "north_in", straight({x_south_lane, cy + half + 10}, {x_south_lane, cy + half}), Y, W, true);
+  const int north_out = add(
+      "north_out", straight({x_north_lane, cy + half}, {x_north_lane, cy + half + 10}), Y, W, true);
+  const int south_in = add(
+      "south_in", straight({x_north_lane, cy - half - 10}, {x_north_lane, cy - half}), Y, W, true);
+  const int south_out = add(
+      "south_out", straight({x_south_lane, cy - half}, {x_south_lane, cy - half - 10}), Y, W, true);
+  const double box_west = cx - half;
+  const int e_right = add("t_east_right", arc({box_west, kYEast}, kEast, 10.0, 90, -1), N, W, true);
+  const int e_left = add("t_east_left", arc({box_west, kYEast}, kEast, 13.5, 90, +1), N, N, false);
+  const int n_right =
+      add("t_north_right", arc({x_south_lane, cy + half}, kSouth, 10.0, 90, -1), N, W, true);
+  const int n_straight =
+      add("t_north_straight", straight({x_south_lane, cy + half}, {x_south_lane, cy - half}), N, N,
+          false);
+  const int s_left =
+      add("t_south_left", arc({x_north_lane, cy - half}, kNorth, 13.5, 90, +1), N, N, false);
+  // MetaDrive lines the northbound through road (broken on its left, the kerb on its right).
+  const int s_straight =
+      add("t_south_straight", straight({x_north_lane, cy - half}, {x_north_lane, cy + half}),
+          metadrive_lines ? B : N, metadrive_lines ? W : N, metadrive_lines);
+  net->connect(aisle_end, e_right);
+  net->connect(aisle_end, e_left);
+  net->connect(e_right, south_out);
+  net->connect(e_left, north_out);
+  net->connect(north_in, n_right);
+  net->connect(north_in, n_straight);
+  net->connect(n_right, aisle_start);
+  net->connect(n_straight, south_out);
+  net->connect(south_in, s_left);
+  net->connect(south_in, s_straight);
+  net->connect(s_left, aisle_start);
+  net->connect(s_straight, north_out);
+
+  // The aisle and the through road of the T have the right of way over turning traffic.
+  for (const Road& r : net->roads())
+    if (r.name.rfind("aisle_", 0) == 0 || r.name.rfind("t_north_straight", 0) == 0 ||
+        r.name.rfind("t_south_straight", 0) == 0)
+      net->mutable_road(r.id).priority = 1;
+  for (int id : {west_in, north_in, south_in}) {
+    Road& r = net->mutable_road(id);
+    r.spawn = true;
+    r.single_spawn_slot = true;
+  }
+  net->mutable_road(west_in).spawn_from = 10.0;  // the road from the origin (spawn_from)
+  for (int id : {west_out, north_out, south_out}) net->mutable_road(id).destination = true;
+}
+
+std::shared_ptr<const RoadNetwork> build_parking_lot_first() {
   auto net = std::make_shared<RoadNetwork>("parking_lot");
   const double w = kLaneWidth;
   const auto Y = LineType::kContinuousYellow;
@@ -145,56 +221,7 @@ static std::shared_ptr<const RoadNetwork> build_parking_lot() {
                  north_side ? east_starting_at.at(far_end_x) : west_starting_at.at(far_end_x));
   }
 
-  // T-junction: the aisle meets a north-south road of 10 m arms; box x in [42.5, 66].
-  const double cx = 54.25, cy = -1.75, half = 11.75;
-  const double x_south_lane = cx - 0.5 * w, x_north_lane = cx + 0.5 * w;  // southbound / northbound
-  const int north_in = add(
-      "north_in", straight({x_south_lane, cy + half + 10}, {x_south_lane, cy + half}), Y, W, true);
-  const int north_out = add(
-      "north_out", straight({x_north_lane, cy + half}, {x_north_lane, cy + half + 10}), Y, W, true);
-  const int south_in = add(
-      "south_in", straight({x_north_lane, cy - half - 10}, {x_north_lane, cy - half}), Y, W, true);
-  const int south_out = add(
-      "south_out", straight({x_south_lane, cy - half}, {x_south_lane, cy - half - 10}), Y, W, true);
-  const int aisle_end = prev_east, aisle_start = west_segments.back();
-  const double box_west = cx - half;
-  const int e_right = add("t_east_right", arc({box_west, kYEast}, kEast, 10.0, 90, -1), N, W, true);
-  const int e_left = add("t_east_left", arc({box_west, kYEast}, kEast, 13.5, 90, +1), N, N, false);
-  const int n_right =
-      add("t_north_right", arc({x_south_lane, cy + half}, kSouth, 10.0, 90, -1), N, W, true);
-  const int n_straight =
-      add("t_north_straight", straight({x_south_lane, cy + half}, {x_south_lane, cy - half}), N, N,
-          false);
-  const int s_left =
-      add("t_south_left", arc({x_north_lane, cy - half}, kNorth, 13.5, 90, +1), N, N, false);
-  const int s_straight =
-      add("t_south_straight", straight({x_north_lane, cy - half}, {x_north_lane, cy + half}), N, N,
-          false);
-  net->connect(aisle_end, e_right);
-  net->connect(aisle_end, e_left);
-  net->connect(e_right, south_out);
-  net->connect(e_left, north_out);
-  net->connect(north_in, n_right);
-  net->connect(north_in, n_straight);
-  net->connect(n_right, aisle_start);
-  net->connect(n_straight, south_out);
-  net->connect(south_in, s_left);
-  net->connect(south_in, s_straight);
-  net->connect(s_left, aisle_start);
-  net->connect(s_straight, north_out);
-
-  // The aisle and the through road of the T have the right of way over turning traffic.
-  for (const Road& r : net->roads())
-    if (r.name.rfind("aisle_", 0) == 0 || r.name.rfind("t_north_straight", 0) == 0 ||
-        r.name.rfind("t_south_straight", 0) == 0)
-      net->mutable_road(r.id).priority = 1;
-  for (int id : {west_in, north_in, south_in}) {
-    Road& r = net->mutable_road(id);
-    r.spawn = true;
-    r.single_spawn_slot = true;
-  }
-  net->mutable_road(west_in).spawn_from = 10.0;  // the road from the origin (spawn_from)
-  for (int id : {west_out, north_out, south_out}) net->mutable_road(id).destination = true;
+  add_parking_t_junction(*net, prev_east, west_segments.back(), west_in, west_out, false);
   net->finalize();
   return net;
 }
@@ -248,7 +275,9 @@ SceneSpec parking_lot_spec() {
   // aisle and the spaces are crossed on the way in and out.
   spec.white_line_out_of_road = false;
   spec.allow_reverse = true;
-  spec.build_network = [](int) { return build_parking_lot(); };  // the same in every version
+  spec.build_network = [](int version) {
+    return version >= 2 ? build_parking_lot_metadrive() : build_parking_lot_first();
+  };
   spec.make_rules = [](const SceneConfig&) { return std::make_unique<ParkingLotRules>(); };
   return spec;
 }

@@ -9,8 +9,7 @@ endif()
 # Gaps the harness has found and not yet closed (docs/fidelity.md lists them with their causes):
 # labelled fidelity_gap, which the README's test command leaves out, so that they stay visible
 # (ctest -L fidelity_gap) without failing every build.
-set(FIDELITY_GAPS fidelity_obs_parking_lot fidelity_endings_parking_lot
-                  fidelity_geometry_parking_lot)
+set(FIDELITY_GAPS)  # none open
 
 add_test(NAME fidelity_dynamics
          COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py

@@ -105,9 +105,14 @@ def main():
                 worst = max(worst, d)
                 if worst == math.inf:
                     break
-            if best is None or worst < best[0]:
-                best = (worst, ol)
-        d, ol = best
+            # Several of our lanes may lie on the same centre line (MetaDrive's Parking Lot builds
+            # overlapping roads along its aisle): among those within the tolerance, the one of
+            # the same length is the counterpart.
+            key = (worst > a.center_tol, abs(ol["length"] - ml["length"]) if worst <= a.center_tol
+                   else worst)
+            if best is None or key < best[0]:
+                best = (key, worst, ol)
+        _, d, ol = best
         rec = {"metadrive": name, "center_m": round(d, 4) if d != math.inf else None}
         if d == math.inf or d > a.center_tol:
             rec["reason"] = "no lane of ours within %.2f m" % a.center_tol
