@@ -3,7 +3,9 @@
 # (e.g. the driving-style columns: speed, lives, agents), from each run's committed policy.bin,
 # with the evaluation collect_run.sh made (same episodes and seeds). The evaluation is
 # deterministic, so every column the old file has must come out the same: a run whose figures
-# differ is left untouched and reported, and the script fails.
+# differ is left untouched and reported, and the script fails. Main keeps one export per scene x
+# algorithm: under docs/results the others are restored first (deploy/fetch_exports.sh); a run
+# still without one is reported and skipped.
 # Usage: deploy/campaign_reevaluate.sh [DIR (default docs/results/campaign)] [--episodes N]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,13 +19,24 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -d "$DIR" ] || { echo "campaign_reevaluate.sh: no directory $DIR" >&2; exit 2; }
+DIR="$(cd "$DIR" && pwd)"
+case "$DIR" in
+  "$ROOT"/docs/results|"$ROOT"/docs/results/*)
+    bash "$ROOT/deploy/fetch_exports.sh" --quiet "$DIR" \
+      || echo "campaign_reevaluate.sh: deploy/fetch_exports.sh could not restore every export" >&2 ;;
+esac
 [ -x "$BUILD/learner/copo_eval" ] || { echo "campaign_reevaluate.sh: $BUILD/learner/copo_eval missing (deploy/build.sh)" >&2; exit 2; }
 export OMP_NUM_THREADS=1
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-updated=0 current=0 differ=0
+updated=0 current=0 differ=0 absent=0
 for run in "$DIR"/*_s[0-9]*; do
-  [ -f "$run/policy.bin" ] && [ -f "$run/evaluation.csv" ] || continue
+  [ -f "$run/evaluation.csv" ] || continue
+  if [ ! -f "$run/policy.bin" ]; then
+    echo "campaign_reevaluate.sh: $run: no policy.bin (deploy/fetch_exports.sh restores those of docs/results/EXPORTS.sha256); skipped" >&2
+    absent=$((absent + 1))
+    continue
+  fi
   rm -f "$tmp/evaluation.csv"
   "$BUILD/learner/copo_eval" --checkpoint "$run/policy.bin" --episodes "$EPISODES" \
     --idm-fractions 0,0.25,0.5,0.75 --csv "$tmp/evaluation.csv" > /dev/null
@@ -57,5 +70,5 @@ EOF
   cp "$tmp/evaluation.csv" "$run/evaluation.csv.staged" && mv "$run/evaluation.csv.staged" "$run/evaluation.csv"
   updated=$((updated + 1))
 done
-echo "campaign_reevaluate.sh: $updated updated, $current already current, $differ differ" >&2
+echo "campaign_reevaluate.sh: $updated updated, $current already current, $differ differ, $absent without an export" >&2
 [ "$differ" -eq 0 ]

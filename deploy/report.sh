@@ -9,7 +9,9 @@
 # reward plus the final, which the published figures used: copo_eval --run-dir). Writes PNG, CSV
 # and OUT/README.md, which gathers them.
 # A run directory's final file is its checkpoint.bin or its export policy.bin (copo_export), its
-# snapshots snapshots/checkpoint_N.bin or policy_N.bin: results in git keep the exports.
+# snapshots snapshots/checkpoint_N.bin or policy_N.bin: results in git keep the exports (those
+# main does not keep are on the branch `results`: deploy/fetch_exports.sh, run first here when
+# --runs is under docs/results).
 # Usage: deploy/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,11 +23,18 @@ while [ $# -gt 0 ]; do
     --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
     --episodes) EPISODES="${2:?--episodes needs a number}"; shift 2 ;;
     --fractions) FRACTIONS="${2:?--fractions needs a list}"; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "report.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [ -d "$RUNS" ] || { echo "report.sh: no run directory $RUNS" >&2; exit 2; }
+# The committed runs (--runs docs/results/runs) keep their exports on the branch `results`:
+# without them the report would leave those runs out.
+case "$(cd "$RUNS" && pwd)" in
+  "$ROOT"/docs/results|"$ROOT"/docs/results/*)
+    bash "$ROOT/deploy/fetch_exports.sh" --quiet "$(cd "$RUNS" && pwd)" \
+      || { echo "report.sh: the exports of $RUNS are not all there (deploy/fetch_exports.sh)" >&2; exit 2; } ;;
+esac
 for t in copo_eval copo_plot copo_export; do
   [ -x "$BUILD/learner/$t" ] || bash "$ROOT/deploy/build.sh"
 done

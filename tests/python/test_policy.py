@@ -7,8 +7,17 @@ import pytest
 
 import copo_sdp
 
-EXPORT = "docs/results/runs/parking_lot_ipo_s0/policy.bin"
-LCF_EXPORT = "docs/results/runs/roundabout_copo_s1/policy.bin"
+# Two of the exports main keeps (one per scene x algorithm; the others are on the branch
+# `results`: deploy/fetch_exports.sh).
+EXPORT = "docs/results/campaign/parking_lot_ipo_s0/policy.bin"
+LCF_EXPORT = "docs/results/campaign/roundabout_copo_s1/policy.bin"
+
+
+def export(root, path):
+    """The export's path, or a skip that says how to get it back."""
+    if not (root / path).is_file():
+        pytest.skip(f"{path} is not in this working tree: deploy/fetch_exports.sh {path}")
+    return root / path
 
 
 def python_episode(policy, seed):
@@ -27,9 +36,10 @@ def python_episode(policy, seed):
 
 @pytest.mark.parametrize("path", [EXPORT, LCF_EXPORT])
 def test_population_matches_copo_eval(root, build_dir, tmp_path, path):
-    policy = copo_sdp.load_policy(str(root / path))
+    path = export(root, path)
+    policy = copo_sdp.load_policy(str(path))
     out = tmp_path / "e.json"
-    subprocess.run([str(build_dir / "learner" / "copo_eval"), "--checkpoint", str(root / path),
+    subprocess.run([str(build_dir / "learner" / "copo_eval"), "--checkpoint", str(path),
                     "--episodes", "1", "--seed", "3", "--json", str(out)], check=True,
                    capture_output=True, env={"OMP_NUM_THREADS": "1"})
     result = json.loads(out.read_text())
@@ -43,7 +53,7 @@ def test_population_matches_copo_eval(root, build_dir, tmp_path, path):
 
 
 def test_policy_api(root):
-    p = copo_sdp.load_policy(str(root / LCF_EXPORT))
+    p = copo_sdp.load_policy(str(export(root, LCF_EXPORT)))
     assert p.scene == "roundabout" and p.algorithm.lower() == "copo"
     assert p.lcf is not None and -90 < p.lcf.mean_deg < 90 and p.lcf.std_deg > 0
     env = p.env(num_agents=10)
@@ -56,7 +66,7 @@ def test_policy_api(root):
     assert np.array_equal(mean, p.act(x, lcf=np.zeros(10), deterministic=True, seed=9))
     with pytest.raises(ValueError, match="observations must be"):
         p._core.act(np.zeros((3, 5), np.float32), None, False, 0)
-    ipo = copo_sdp.load_policy(str(root / EXPORT))
+    ipo = copo_sdp.load_policy(str(export(root, EXPORT)))
     assert ipo.lcf is None
     with pytest.raises(Exception, match="magic|not a|cannot"):
         copo_sdp.load_policy(str(root / "README.md"))

@@ -58,5 +58,5 @@ class PopulationDriver:
 
 
 def load_policy(path, **settings):
-    """``copo_sdp.load_policy("docs/results/runs/roundabout_copo_s1/policy.bin")``."""
+    """``copo_sdp.load_policy("docs/results/campaign/roundabout_copo_s1/policy.bin")``."""
     return Policy(path, **settings)

@@ -2,7 +2,7 @@
 actions, LCF drawn at spawn), prints a success table, and writes an MP4 of the first episode.
 
     PYTHONPATH=build/python /usr/bin/python3 learner/python/examples/eval_population.py \
-        docs/results/runs/roundabout_copo_s1/policy.bin --episodes 3 --video /tmp/roundabout.mp4
+        docs/results/campaign/roundabout_copo_s1/policy.bin --episodes 3 --video /tmp/roundabout.mp4
 """
 import argparse
 import shutil
