@@ -3,6 +3,7 @@ add_library(copo_sim_core STATIC
   lane.cpp
   road_network.cpp
   line_detector.cpp
+  sidewalks.cpp
   scene_catalog.cpp
   scene_config.cpp
   scene_section.cpp

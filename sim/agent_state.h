@@ -14,8 +14,16 @@ const char* termination_name(Termination t);
 // Why an agent was out of road (the first that holds, in this order): off every lane, over a
 // continuous yellow line, over a continuous white line (scenes where that counts), or the
 // scene's own rule (Tollgate: leaving the toll block early).
-enum class OutOfRoadCause : uint8_t { kNone, kOffLanes, kYellowLine, kWhiteLine, kSceneRule };
-inline constexpr int kOutOfRoadCauses = 5;
+// kSidewalk: the footprint touched a sidewalk body (road network version 2; sim/sidewalks.h).
+enum class OutOfRoadCause : uint8_t {
+  kNone,
+  kOffLanes,
+  kYellowLine,
+  kWhiteLine,
+  kSceneRule,
+  kSidewalk
+};
+inline constexpr int kOutOfRoadCauses = 6;
 const char* out_of_road_cause_name(OutOfRoadCause c);
 
 struct Action {

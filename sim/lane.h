@@ -7,10 +7,13 @@
 
 namespace copo::sim {
 
-enum class LineType : uint8_t { kNone, kBroken, kContinuousWhite, kContinuousYellow };
+// kSide: a continuous white line at a road's edge with a sidewalk beyond it (MetaDrive's SIDE;
+// sim/sidewalks.h). Road network version 1 draws road edges as kContinuousWhite.
+enum class LineType : uint8_t { kNone, kBroken, kContinuousWhite, kContinuousYellow, kSide };
 
 inline bool is_continuous(LineType t) {
-  return t == LineType::kContinuousWhite || t == LineType::kContinuousYellow;
+  return t == LineType::kContinuousWhite || t == LineType::kContinuousYellow ||
+         t == LineType::kSide;
 }
 
 struct LaneCoord {

@@ -225,6 +225,12 @@ std::vector<Lane> RoadPen::arc(double radius, double sweep_deg, int turn) {
   return lanes;
 }
 
+void RoadNetwork::mark_road_edges_side() {
+  for (Road& r : roads_)
+    if (!r.lanes.empty() && r.lanes.back().right_line == LineType::kContinuousWhite)
+      r.lanes.back().right_line = LineType::kSide;
+}
+
 void set_lines(std::vector<Lane>& lanes, LineType left, LineType between, LineType right) {
   for (size_t i = 0; i < lanes.size(); ++i) {
     lanes[i].left_line = i == 0 ? left : between;

@@ -82,6 +82,9 @@ class RoadNetwork {
   void connect(int from, int to);
   // Computes spawn slots and all shortest routes. Must be called once, after the last road.
   void finalize();
+  // Road network version 2: the right edge of every road, where a continuous white line, is
+  // MetaDrive's SIDE line, with a sidewalk beyond it (LineType::kSide). Before finalize().
+  void mark_road_edges_side();
 
   const std::string& name() const { return name_; }
   const Road& road(int id) const { return roads_[id]; }

@@ -41,6 +41,8 @@ const char* out_of_road_cause_name(OutOfRoadCause c) {
       return "white_line";
     case OutOfRoadCause::kSceneRule:
       return "scene_rule";
+    case OutOfRoadCause::kSidewalk:
+      return "sidewalk";
   }
   return "unknown";
 }
@@ -64,6 +66,11 @@ Scene::Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traff
   obs_dim_ = spec_.observation.dim(config_.lidar_rays);
   // Road network version 2 comes with MetaDrive's line bodies (sim/line_detector.h).
   const bool line_bodies = config_.road_network_version >= 2;
+  // Version 2 ends agents by the scene's MetaDrive rule, sidewalks included; version 1 as before.
+  out_of_road_ = line_bodies
+                     ? spec_.metadrive_out_of_road
+                     : SceneSpec::OutOfRoad{true, spec_.white_line_out_of_road, true, false};
+  if (out_of_road_.sidewalk) sidewalks_ = std::make_unique<Sidewalks>(*network_);
   if (spec_.observation.side_rays > 0)
     side_detector_ = std::make_unique<LineDetector>(*network_, true, line_bodies);
   if (spec_.observation.lane_line_rays > 0)
@@ -385,8 +392,9 @@ constexpr double kLineBodyHalfWidth = 0.15 / 4;  // MetaDrive's LANE_LINE_WIDTH 
 OutOfRoadCause Scene::continuous_line_touched(const AgentState& a) const {
   const Lane& lane = network_->road(a.road).lanes[a.lane];
   auto counts = [&](LineType t) {
-    return t == LineType::kContinuousYellow ||
-           (t == LineType::kContinuousWhite && spec_.white_line_out_of_road);
+    return t == LineType::kContinuousYellow
+               ? out_of_road_.yellow_line
+               : is_continuous(t) && out_of_road_.white_line;  // white, and the sidewalk's edge
   };
   const bool left = counts(lane.left_line), right = counts(lane.right_line);
   if (!left && !right) return OutOfRoadCause::kNone;
@@ -427,9 +435,15 @@ void Scene::compute_reward_and_termination(AgentState& a) {
       here.success_s >= 0 ? here.success_s : here.lanes[std::max(a.lane, 0)].length() - 5.0;
   const bool success = at_destination && a.coord.s >= success_s;
   // Success first; then off every lane, a continuous line, or the scene's rule.
-  a.out_cause = success      ? OutOfRoadCause::kNone
-                : a.road < 0 ? OutOfRoadCause::kOffLanes
-                             : continuous_line_touched(a);
+  a.out_cause = success                                ? OutOfRoadCause::kNone
+                : a.road < 0 && out_of_road_.off_lanes ? OutOfRoadCause::kOffLanes
+                : a.road < 0                           ? OutOfRoadCause::kNone
+                                                       : continuous_line_touched(a);
+  if (!success && a.out_cause == OutOfRoadCause::kNone && sidewalks_) {
+    const VehicleParams& vp = physics_->params();
+    if (sidewalks_->touches(a.x, a.y, a.heading, 0.5 * vp.chassis_length, 0.5 * vp.chassis_width))
+      a.out_cause = OutOfRoadCause::kSidewalk;
+  }
   const bool off_road = a.out_cause != OutOfRoadCause::kNone;
   if (!success && !off_road && broke_rule) a.out_cause = OutOfRoadCause::kSceneRule;
   Termination t = Termination::kNone;

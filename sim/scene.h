@@ -15,6 +15,7 @@
 #include "sim/scene_catalog.h"
 #include "sim/scene_config.h"
 #include "sim/scene_rules.h"
+#include "sim/sidewalks.h"
 #include "sim/termination_tally.h"
 
 namespace copo::sim {
@@ -168,6 +169,8 @@ class Scene {
   std::shared_ptr<const RoadNetwork> network_;
   std::unique_ptr<LineDetector> side_detector_;       // continuous lines
   std::unique_ptr<LineDetector> lane_line_detector_;  // all lines
+  SceneSpec::OutOfRoad out_of_road_;                  // what ends an agent as out of road
+  std::unique_ptr<Sidewalks> sidewalks_;              // with out_of_road_.sidewalk
   std::vector<Obstacle> static_obstacles_;
   std::unique_ptr<PhysicsWorld> physics_;
   Lidar lidar_;

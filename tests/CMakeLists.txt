@@ -3,6 +3,7 @@ add_executable(copo_sim_tests
   road_network_test.cpp
   lidar_test.cpp
   line_detector_test.cpp
+  sidewalks_test.cpp
   scene_conformance_test.cpp
   scene_behaviour_test.cpp
   corridor_scenes_test.cpp

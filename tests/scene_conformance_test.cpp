@@ -195,12 +195,18 @@ TEST_P(SceneConformance, DeadVehiclesStayForDelayDone) {
   const int road = net.spawn_roads()[0];
   const Road& r = net.road(road);
   const double length = r.lanes[0].length();
-  // Agent 0 steers hard left into the centre line; agent 1 waits behind (in lane 1 if any).
-  const int lane1 = r.lanes.size() > 1 ? 1 : 0;
-  ManualSpawn spawns[2] = {{road, 0, 0.6 * length, 0.0, 0.0, 8.0, -1},
+  // Agent 0 steers hard left into the centre line (or, where the yellow line does not end an
+  // agent, MetaDrive's Bottleneck, right to the road's edge); agent 1 waits behind (in lane 1 if
+  // any).
+  const bool left = scene.spec().metadrive_out_of_road.yellow_line;
+  const int lanes = static_cast<int>(r.lanes.size());
+  const int lane0 = left ? 0 : lanes - 1;
+  const int lane1 = lanes == 1 ? lane0 : left ? 1 : lanes - 2;
+  ManualSpawn spawns[2] = {{road, lane0, 0.6 * length, 0.0, 0.0, 8.0, -1},
                            {road, lane1, 0.6 * length - 9.0, 0.0, 0.0, 0.0, -1}};
   scene.reset(1, spawns);
-  std::vector<AgentAction> actions = {{0, {1.0f, 0.5f}}, {1, {0.0f, 0.0f}}};
+  const float steer = left ? 1.0f : -1.0f;
+  std::vector<AgentAction> actions = {{0, {steer, 0.5f}}, {1, {0.0f, 0.0f}}};
   int died_at = -1;
   VehicleView dead{};
   for (int t = 0; t < 60 && died_at < 0; ++t) {

@@ -21,6 +21,8 @@ const char* line_name(LineType t) {
       return "continuous_white";
     case LineType::kContinuousYellow:
       return "continuous_yellow";
+    case LineType::kSide:
+      return "side";
   }
   return "?";
 }

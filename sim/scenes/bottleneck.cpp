@@ -37,6 +37,7 @@ static std::shared_ptr<const RoadNetwork> build_bottleneck(int version) {
     if (dir < 0) net->mutable_road(exit).line_split = 50.0;
     net->mutable_road(exit).destination = true;
   }
+  if (version >= 2) net->mark_road_edges_side();
   net->finalize();
   return net;
 }
@@ -54,6 +55,7 @@ SceneSpec bottleneck_spec() {
   spec.observation.lane_line_range = 20.0;
   spec.observation_size = 96;
   spec.build_network = build_bottleneck;
+  spec.metadrive_out_of_road.yellow_line = false;  // MultiAgentBottleneckEnv._is_out_of_road
   return spec;
 }
 

@@ -9,7 +9,8 @@
 
 namespace copo::sim {
 
-static std::shared_ptr<const RoadNetwork> build_intersection() {
+// Version 2 differs from 1 only in the road edges: MetaDrive's SIDE lines, with sidewalks.
+static std::shared_ptr<const RoadNetwork> build_intersection(int version) {
   const double w = kLaneWidth;
   const double arm_length = 60.0;
   const double box = 30.5;
@@ -80,6 +81,7 @@ static std::shared_ptr<const RoadNetwork> build_intersection() {
     net->connect(left[k], arm_out[(k + 3) % 4]);
     net->connect(uturn[k], arm_out[k]);
   }
+  if (version >= 2) net->mark_road_edges_side();
   net->finalize();
   return net;
 }
@@ -92,7 +94,7 @@ SceneSpec intersection_spec() {
   spec.order = 1;
   spec.default_agents = 30;
   spec.observation_size = 91;
-  spec.build_network = [](int) { return build_intersection(); };  // the same in every version
+  spec.build_network = build_intersection;
   return spec;
 }
 

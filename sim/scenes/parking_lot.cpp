@@ -274,6 +274,7 @@ SceneSpec parking_lot_spec() {
   // Out of road: off every lane, the yellow line or the sidewalk; the white lines of the
   // aisle and the spaces are crossed on the way in and out.
   spec.white_line_out_of_road = false;
+  spec.metadrive_out_of_road.white_line = false;  // MultiAgentParkingLotEnv._is_out_of_road
   spec.allow_reverse = true;
   spec.build_network = [](int version) {
     return version >= 2 ? build_parking_lot_metadrive() : build_parking_lot_first();

@@ -164,6 +164,7 @@ std::shared_ptr<const RoadNetwork> build_parking_lot_metadrive() {
   }
   add_parking_t_junction(*net, aisle_east_end, aisle_west_start, west_in, west_out, true);
   net->mutable_road(west_in).line_split = 10.0;  // MetaDrive's 10 m lead-in road
+  net->mark_road_edges_side();
   net->finalize();
   return net;
 }

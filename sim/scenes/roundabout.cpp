@@ -114,6 +114,7 @@ static std::shared_ptr<const RoadNetwork> build_roundabout(int version) {
     net->connect(exit[k], arm_out[n]);
     net->connect(ring_b[k], ring_a[n]);
   }
+  if (md) net->mark_road_edges_side();
   net->finalize();
   return net;
 }

@@ -72,6 +72,7 @@ std::shared_ptr<const RoadNetwork> build_tollgate(int version) {
     net->mutable_road(exit).line_split = 60.0;  // the lead-in road's other direction
     net->mutable_road(block).zone = kTollBlock;
   }
+  if (md) net->mark_road_edges_side();
   net->finalize();
   return net;
 }
@@ -174,6 +175,9 @@ SceneSpec tollgate_spec() {
   // Out of road in the Tollgate is the sidewalk or the yellow line; the continuous white
   // lines of the toll block only keep vehicles in their lanes.
   spec.white_line_out_of_road = false;
+  // MultiAgentTollgateEnv._is_out_of_road: a sidewalk, or the yellow line (cross_yellow_line_done).
+  spec.metadrive_out_of_road.white_line = false;
+  spec.metadrive_out_of_road.off_lanes = false;
   spec.speed_reward_weight = 0.0;
   spec.metadrive_rules_variant = true;
   spec.build_network = build_tollgate;

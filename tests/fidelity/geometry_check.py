@@ -64,7 +64,7 @@ def distance_to_lane(lane, x, y, heading):
 
 def line_kind(t):
     """MetaDrive's and our line types in common terms."""
-    return {"continuous": "continuous", "side": "continuous", "continuous_white": "continuous",
+    return {"continuous": "continuous", "side": "side", "continuous_white": "continuous",
             "continuous_yellow": "continuous", "broken": "broken", "none": "none"}.get(t, t)
 
 

@@ -48,6 +48,9 @@ def main():
     print("|---|---|---|---|---|---|")
     for (scene, run), rows in md.items():
         policy = os.path.join(a.campaign, run, "policy.bin")
+        if not os.path.exists(policy):
+            raise SystemExit("%s is not in the working tree: deploy/fetch_exports.sh restores the "
+                             "exports kept on the results branch" % policy)
         then = next(r for r in csv.DictReader(open(os.path.join(a.campaign, run, "protocols.csv")))
                     if r["protocol"] == "final")
         sets = METADRIVE_TASK + (["tollgate_metadrive_rules=true"] if scene == "tollgate" else [])
