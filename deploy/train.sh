@@ -107,7 +107,7 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-echo "run $RUN_ID: $ACTORS actor(s), logs in $RUN_DIR" >&2
+echo "run $RUN_ID: $ACTORS actor(s), the learner on $LEARNER_THREADS thread(s) ($(nproc) cores), logs in $RUN_DIR" >&2
 "$BUILD/learner/copo_learner" "${LEARNER_ARGS[@]}" > >(tee -a "$RUN_DIR/learner.log") 2>&1 &
 LEARNER=$!
 PIDS+=("$LEARNER")

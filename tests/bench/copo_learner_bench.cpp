@@ -4,13 +4,19 @@
 // reference; the update's achieved matmul GFLOP/s against oneDNN matmuls of the same shapes and
 // precision timed alone (peak_gflops); and actor inference (one agent batch) on Eigen and oneDNN.
 // Prints one JSON object.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "common/logging.h"
 #include "common/nn/dnnl_mlp.h"
@@ -153,13 +159,42 @@ std::pair<double, double> inference_us(int obs_dim, int hidden, int agents, nn::
   return {eigen, onednn};
 }
 
+// N busy-loop processes at nice 19 for as long as the object lives: another job on the same cores.
+class BusyLoad {
+ public:
+  explicit BusyLoad(int n) {
+    for (int k = 0; k < n; ++k) {
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("--load: fork failed");
+      if (pid == 0) {
+        setpriority(PRIO_PROCESS, 0, 19);
+        volatile unsigned long x = 0;
+        for (;;) x = x + 1;
+      }
+      pids_.push_back(pid);
+    }
+    usleep(200000);  // let the scheduler see them
+  }
+  ~BusyLoad() {
+    for (pid_t p : pids_) kill(p, SIGKILL);
+    for (pid_t p : pids_) waitpid(p, nullptr, 0);
+  }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Learner benchmark: one CoPO update on a synthetic batch (prints JSON)"};
-  int env_steps = 1024, agents = 40, obs_dim = 92, hidden = 256, threads = 1;
+  // The training defaults (TrainConfig), unless a flag says otherwise.
+  const copo::learner::TrainConfig defaults;
+  int env_steps = static_cast<int>(defaults.batch_env_steps()), agents = 40, obs_dim = 92,
+      hidden = defaults.hidden;
+  int threads = 1, load = 0;
   bool json = false, skip_reference = false;
-  std::string precision = "auto", lcf_gradient = "product_of_means";
+  std::string precision = defaults.precision, lcf_gradient = defaults.lcf_gradient;
   app.add_option("--env-steps", env_steps, "env steps in the batch")->check(CLI::PositiveNumber);
   app.add_option("--agents", agents, "agents per env step")->check(CLI::PositiveNumber);
   app.add_option("--obs-dim", obs_dim, "observation size including the LCF feature")
@@ -170,6 +205,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   app.add_option("--lcf-gradient", lcf_gradient, "the LCF step")
       ->check(CLI::IsMember({"product_of_means", "per_minibatch", "per_sample"}));
+  app.add_option("--load", load,
+                 "also time the update beside N busy-loop processes at nice 19 (started and "
+                 "stopped here)")
+      ->check(CLI::Range(0, 64));
   app.add_flag("--skip-reference", skip_reference, "do not time the Eigen reference (slow)");
   app.add_flag("--json", json, "print only JSON (the default output is JSON too)");
   CLI11_PARSE(app, argc, argv);
@@ -193,6 +232,16 @@ int main(int argc, char** argv) {
     }
     const nn::Precision p = nn::resolve_precision(precision);
     const UpdateTiming fast = time_update(c, batch);
+    UpdateTiming one_thread = fast, loaded;
+    if (threads > 1) {
+      copo::learner::use_gemm_threads(1);
+      one_thread = time_update(c, batch);
+      copo::learner::use_gemm_threads(threads);
+    }
+    if (load > 0) {
+      BusyLoad busy(load);
+      loaded = time_update(c, batch);
+    }
     copo::learner::TrainConfig c32 = c;
     c32.precision = "fp32";
     const UpdateTiming fp32 = p == nn::Precision::kFp32 ? fast : time_update(c32, batch);
@@ -209,7 +258,9 @@ int main(int argc, char** argv) {
     const double achieved = fast.gflop / fast.seconds;
     std::printf(
         "{\"cpu\": \"%s\", \"isa\": \"%s\", \"backend\": \"%s\", \"precision\": \"%s\", "
-        "\"lcf_gradient\": \"%s\", "
+        "\"lcf_gradient\": \"%s\", \"num_envs\": %d, \"env_steps_per_batch\": %d, "
+        "\"minibatch\": %d, \"hidden\": %d, \"load\": %d, \"update_loaded_s\": %.4f, "
+        "\"update_1thread_s\": %.4f, "
         "\"threads\": %d, \"samples\": %d, \"update_s\": %.4f, \"fp32_update_s\": %.4f, "
         "\"reference_update_s\": %.4f, \"speedup\": %.2f, \"speedup_over_onednn_fp32\": %.2f, "
         "\"samples_per_s\": %.0f, \"env_steps_per_s\": %.1f, \"update_gflop\": %.1f, "
@@ -217,7 +268,8 @@ int main(int argc, char** argv) {
         "\"actor_inference_agents\": %d, \"actor_inference_eigen_us\": %.1f, "
         "\"actor_inference_onednn_us\": %.1f}\n",
         cpu_model().c_str(), nn::cpu_matmul_support().isa.c_str(), fast.backend.c_str(),
-        nn::precision_name(p), lcf_gradient.c_str(), threads, n, fast.seconds, fp32.seconds,
+        nn::precision_name(p), lcf_gradient.c_str(), c.num_envs, env_steps, c.minibatch, hidden,
+        load, loaded.seconds, one_thread.seconds, threads, n, fast.seconds, fp32.seconds,
         ref.seconds, ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0,
         fp32.seconds / fast.seconds, n / fast.seconds, env_steps / fast.seconds, fast.gflop,
         achieved, peak, achieved / peak, agents, infer_eigen, infer_onednn);

@@ -32,7 +32,9 @@ bash "$ROOT/deploy/train.sh" --scene intersection --algo copo --actors "$ACTORS"
   --set "precision=\"$PRECISION\"" --set "matmul=\"$MATMUL\"" "${SETS[@]}" > "$TMP/out.log" 2>&1 \
   || { tail -20 "$TMP/out.log" >&2; echo "train_speed.sh: the training run failed" >&2; exit 1; }
 matmuls="$(grep -o 'learner matmuls: .*' "$TMP/run/learner.log" | head -1 | sed 's/learner matmuls: //')"
-python3 - "$TMP/run/progress.csv" "$matmuls" "$ACTORS" <<'PY'
+# The learner's threads as deploy/train.sh chooses them when not given: the cores the actors leave.
+[ "$THREADS" -gt 0 ] || THREADS=$(( $(nproc) - ACTORS )); [ "$THREADS" -ge 1 ] || THREADS=1
+python3 - "$TMP/run/progress.csv" "$matmuls" "$ACTORS" "$THREADS" <<'PY'
 import csv, json, re, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 if len(rows) < 3:
@@ -50,6 +52,7 @@ cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.start
 print(json.dumps({
     "cpu": cpu,
     "scene": "intersection", "agents": 30, "actors": int(sys.argv[3]),
+    "learner_threads": int(sys.argv[4]),
     "matmul": m.group(1) if m else matmuls, "precision": m.group(2) if m else "",
     "isa": (m.group(3) or "") if m else "", "kernel": (m.group(4) or "") if m else "",
     "iterations": len(rows), "env_steps": int(last["env_steps"]),
