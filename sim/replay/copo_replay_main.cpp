@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
                "dynamics: print a CSV of MetaDrive's and our pose and speed at every step instead");
   app.add_flag("--obs0", obs0,
                "multi-agent: print a CSV of every agent's step-0 observation, MetaDrive's and "
-               "ours, instead");
+               "ours (and AGENT@STEP for the later ones compared), instead");
   app.add_option("--set", options.overrides,
                  "a scene setting key=value for the replay (repeatable), e.g. spawn_at_rest=true");
   app.add_flag("--geometry", geometry, "print our road network in MetaDrive's frame instead");
@@ -41,8 +41,7 @@ int main(int argc, char** argv) {
       copo::sim::SceneConfig config;  // --set road_network_version=1: the network as it was
       config.scene = scene;
       for (const auto& kv : options.overrides) copo::sim::apply_scene_override(config, kv);
-      std::printf("%s\n",
-                  copo::sim::replay::geometry_json(config).c_str());
+      std::printf("%s\n", copo::sim::replay::geometry_json(config).c_str());
       return 0;
     }
     if (trace_path.empty()) {

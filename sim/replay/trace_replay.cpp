@@ -292,6 +292,28 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
       const double back = a->speed_kmh / 3.6 * scene.config().physics_dt;
       pos.push_back(std::hypot(a->x - back * std::cos(a->heading) - md.x,
                                a->y - back * std::sin(a->heading) - md.y));
+      if (static_cast<int>(r.obs.size()) == res.obs_dim && pos.back() < 0.05 &&
+          heading_err_deg(a->heading, md.heading) < 0.5) {
+        for (const AgentStep& st : res.agents) {
+          if (st.id != a->id) continue;
+          if (rep.obs_blocks_later.empty()) {
+            rep.obs_blocks_later = rep.obs_blocks;
+            for (BlockError& b : rep.obs_blocks_later) b.max_err = 0, b.worst_index = -1;
+          }
+          for (BlockError& b : rep.obs_blocks_later)
+            for (int j = b.begin; j < b.end; ++j) {
+              const double e = std::abs(st.obs[j] - r.obs[j]);
+              if (e > b.max_err) b.max_err = e, b.worst_index = j;
+              b.sum_err += e;
+              ++b.values;
+              b.over += e > 0.01;
+            }
+          ++rep.obs_later_samples;
+          rep.obs0.push_back({r.agent + "@" + std::to_string(t),
+                              std::vector<float>(r.obs.begin(), r.obs.end()),
+                              std::vector<float>(st.obs, st.obs + res.obs_dim)});
+        }
+      }
       if (t <= 50) {
         rep.heading_err_deg_max =
             std::max(rep.heading_err_deg_max, heading_err_deg(a->heading, md.heading));
@@ -383,6 +405,29 @@ std::string to_json(const ReplayReport& r, bool with_endings) {
       first = false;
     }
     s += "}, ";
+    if (r.obs_later_samples > 0) {
+      s += "\"obs_err_later_by_block\": {";
+      // Per block: the largest error, its column, and the mean error.
+      std::map<std::string, BlockError> later;
+      for (const BlockError& b : r.obs_blocks_later) {
+        BlockError& m = later[b.name];
+        if (b.max_err >= m.max_err) m.max_err = b.max_err, m.worst_index = b.worst_index;
+        m.sum_err += b.sum_err;
+        m.values += b.values;
+        m.over += b.over;
+      }
+      bool first_later = true;
+      for (const auto& [name, e] : later) {
+        std::snprintf(buf, sizeof buf, "%s\"%s\": [%.6g, %d, %.6g, %.6g]", first_later ? "" : ", ",
+                      name.c_str(), e.max_err, e.worst_index,
+                      e.values > 0 ? e.sum_err / e.values : 0.0,
+                      e.values > 0 ? double(e.over) / e.values : 0.0);
+        s += buf;
+        first_later = false;
+      }
+      s += "}, ";
+      num("obs_later_samples", r.obs_later_samples);
+    }
     num("done_agreement", r.done_agreement);
     if (with_endings) {
       s += "\"endings\": [";

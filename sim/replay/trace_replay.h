@@ -15,6 +15,9 @@ struct BlockError {
   int begin = 0, end = 0;  // the block's columns
   double max_err = 0;
   int worst_index = -1;  // the column of the largest error
+  double sum_err = 0;    // after step 0: the sum of the absolute errors, over `values` values
+  long values = 0;
+  long over = 0;  // after step 0: values more than 0.01 apart
 };
 
 struct EndingComparison {
@@ -39,6 +42,11 @@ struct ReplayReport {
   double speed_err_kmh_max = 0;
   double obs_err_max = 0;  // step 0, every agent, every value
   std::vector<BlockError> obs_blocks;
+  // After step 0, where a trace row has its observation (recorded with --obs all) and the agent's
+  // pose agrees with ours within 0.05 m and 0.5 degrees: the largest error per block, and over
+  // how many agent-steps. Empty for traces with observations in first rows only.
+  std::vector<BlockError> obs_blocks_later;
+  int obs_later_samples = 0;
   // The share of agents whose first ending within the window has a reason MetaDrive gave and
   // a step within the tolerance, or that neither ended.
   double done_agreement = 1.0;
@@ -49,7 +57,8 @@ struct ReplayReport {
     double md_x, md_y, md_heading, md_speed_kmh, x, y, heading, speed_kmh;
   };
   std::vector<StepPair> per_step;
-  // Multi-agent: each placed agent's step-0 observation, MetaDrive's and ours (--obs0).
+  // Multi-agent: each placed agent's step-0 observation, MetaDrive's and ours (--obs0), and
+  // AGENT@STEP for the later ones compared (obs_blocks_later).
   struct ObsPair {
     std::string agent;
     std::vector<float> metadrive, ours;

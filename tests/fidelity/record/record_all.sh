@@ -40,4 +40,11 @@ for scene in intersection roundabout tollgate bottleneck parkinglot; do
     gzip -9n -c "$REF/geometry/$scene.json" > "$OUT/geometry/$scene.json.gz"
   fi
 done
+# One trace with every row's observation (the Roundabout, seed 0, 120 steps): copo_replay then
+# compares the observations after step 0 too, where the poses still agree.
+mkdir -p "$OUT/multiagent_full"
+$PY "$HERE/record_metadrive.py" --scene roundabout --seed 0 --obs all \
+  --actions "$REF/multiagent/roundabout_seed0_actions.csv.gz" --steps 120 \
+  --out "$tmp/roundabout_seed0_120.csv" > /dev/null 2>&1
+gzip -9n -c "$tmp/roundabout_seed0_120.csv" > "$OUT/multiagent_full/roundabout_seed0_120.csv.gz"
 du -sh "$OUT"
