@@ -19,6 +19,7 @@ PACKAGES=(
   iproute2                        # tests/multihost_test.sh: network namespaces as hosts
   clang libclang-rt-14-dev        # deploy/fuzz.sh: libFuzzer targets (tests/fuzz)
   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest  # the Python package copo_sdp
+  slurm-wlm munge                 # deploy/slurm/ and tests/slurm_test.sh (a one-node cluster)
 )
 
 missing=()

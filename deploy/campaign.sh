@@ -8,6 +8,7 @@
 #          [--until WHEN]
 #   --status   list every run of the plan and its state (collected, finished, being trained,
 #              env steps so far, not started); trains nothing
+#   --list     print the plan's runs, "scene algo seed" a line (deploy/slurm/submit.sh --plan)
 #   --until    start (or resume) no run that is not expected to end, collected, by WHEN (what
 #              date -d reads: "05:30", "2026-12-18 05:30 UTC", "+150 min"), so that a session's
 #              end, whose machine takes the run directory with it, cuts no run off; the
@@ -24,11 +25,12 @@ while [ $# -gt 0 ]; do
     --out) OUT="${2:?--out needs a directory}"; shift 2 ;;
     --collect) COLLECT="${2:?--collect needs a directory}"; shift 2 ;;
     --status) STATUS=1; shift ;;
+    --list) STATUS=2; shift ;;
     --until)
       UNTIL="$(date -d "${2:?--until needs a time}" +%s 2> /dev/null)" \
         || { echo "campaign.sh: --until '$2' is not a time date -d reads" >&2; exit 2; }
       shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "campaign.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -87,6 +89,10 @@ for cfg in $(runs | awk '{ print $1 "_" $2 }' | sort -u); do
   [ -f "$ROOT/deploy/configs/$cfg.pbtxt" ] || { echo "campaign.sh: no config deploy/configs/$cfg.pbtxt" >&2; exit 2; }
 done
 
+if [ "$STATUS" -eq 2 ]; then
+  runs  # the plan's runs, "scene algo seed" a line (deploy/slurm/submit.sh --plan)
+  exit 0
+fi
 if [ "$STATUS" -eq 1 ]; then
   total=0 collected=0
   while read -r scene algo seed; do

@@ -81,7 +81,10 @@ for scene in $SCENES; do
       else
         args=(--config "$cfg" --seed "$seed" --run-dir "$dir" --snapshot-every "$SNAPSHOT" ${STEPS:+--steps "$STEPS"})
         [ -f "$dir/checkpoint.bin" ] && args+=(--resume "$dir/checkpoint.bin")
-        if ! "$BUILD/learner/copo_train" "${args[@]}" 2>&1 | tee -a "$dir/train.log"; then
+        # The log's tee ignores TERM and INT: a scheduler (Slurm's requeue, a time limit) signals
+        # every process of the job, and a tee gone first would kill copo_train with SIGPIPE before
+        # it writes its checkpoint; tee ends when copo_train closes the pipe.
+        if ! "$BUILD/learner/copo_train" "${args[@]}" 2>&1 | (trap '' TERM INT; exec tee -a "$dir/train.log"); then
           echo "sweep.sh: $dir failed (see $dir/train.log)" >&2
           exit 1
         fi

@@ -149,6 +149,10 @@ set_tests_properties(link_watch PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 add_subdirectory(fidelity)
 # The campaign tables' statistics (Welch's degrees of freedom, Student's t p values).
 add_test(NAME campaign_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_stats_test.py)
+# Slurm for real on this machine (deploy/slurm/): skipped (77) without root or the packages.
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh)
+set_tests_properties(slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE
+                     ENVIRONMENT "COPO_BUILD_DIR=${PROJECT_BINARY_DIR}")
 # The include rules between the top-level folders (common -> sim -> idl -> actor -> learner: no
 # include points up a floor; sim/ includes nothing of DDS or learning).
 add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
