@@ -146,6 +146,17 @@ int main(int argc, char** argv) {
     auto u = policies.pop(60s);  // the learner's current version makes the forgeries plausible
     if (!u) throw std::runtime_error("no policy from a learner of run " + run_id + " in 60 s");
     const uint64_t version = u->version();
+    // The learner's policy reaching us does not mean our fragment writer has matched its reader
+    // yet (discovery matches each pair of endpoints on its own): until it has, samples written
+    // go to nobody, and the first reasons would be missing from the learner's counts.
+    for (const auto give_up = std::chrono::steady_clock::now() + 30s;;) {
+      eprosima::fastdds::dds::PublicationMatchedStatus st;
+      writer->get_publication_matched_status(st);
+      if (st.current_count > 0) break;
+      if (std::chrono::steady_clock::now() > give_up)
+        throw std::runtime_error("the learner's fragment reader did not match in 30 s");
+      std::this_thread::sleep_for(20ms);
+    }
 
     std::map<std::string, long> expected;
     int next_id = 100;
