@@ -22,6 +22,22 @@ constexpr double kYEast = -3.5, kYWest = 0.0;  // aisle lane centres either side
 constexpr double kArc = 4.0;
 constexpr double kSpaceLength = 8.0;
 
+// One-lane roads of the first network and the T-junction (broken lines between lanes).
+int add_lot_road(RoadNetwork& net, const std::string& name, std::vector<Lane> lanes, LineType left,
+                 LineType right, bool sidewalk) {
+  Road r;
+  r.name = name;
+  r.lanes = std::move(lanes);
+  set_lines(r.lanes, left, LineType::kBroken, right);
+  r.sidewalk_right = sidewalk;
+  return net.add_road(std::move(r));
+}
+std::vector<Lane> straight(Vec2 a, Vec2 b) { return {Lane::straight_between(a, b, kLaneWidth)}; }
+std::vector<Lane> arc(Vec2 start, double heading, double radius, double sweep_deg, int turn) {
+  RoadPen pen(start, heading, 1, kLaneWidth);
+  return pen.arc(radius, sweep_deg, turn);
+}
+
 }  // namespace
 
 void add_parking_t_junction(RoadNetwork& network, int aisle_end, int aisle_start, int west_in,
@@ -34,19 +50,7 @@ void add_parking_t_junction(RoadNetwork& network, int aisle_end, int aisle_start
   const auto N = LineType::kNone;
   auto add = [&](const std::string& name, std::vector<Lane> lanes, LineType left, LineType right,
                  bool sidewalk) {
-    Road r;
-    r.name = name;
-    r.lanes = std::move(lanes);
-    set_lines(r.lanes, left, B, right);
-    r.sidewalk_right = sidewalk;
-    return net->add_road(std::move(r));
-  };
-  auto straight = [&](Vec2 a, Vec2 b) {
-    return std::vector<Lane>{Lane::straight_between(a, b, w)};
-  };
-  auto arc = [&](Vec2 start, double heading, double radius, double sweep_deg, int turn) {
-    RoadPen pen(start, heading, 1, w);
-    return pen.arc(radius, sweep_deg, turn);
+    return add_lot_road(*net, name, std::move(lanes), left, right, sidewalk);
   };
   // T-junction: the aisle meets a north-south road of 10 m arms; box x in [42.5, 66].
   const double cx = 54.25, cy = -1.75, half = 11.75;
@@ -102,7 +106,6 @@ void add_parking_t_junction(RoadNetwork& network, int aisle_end, int aisle_start
 
 std::shared_ptr<const RoadNetwork> build_parking_lot_first() {
   auto net = std::make_shared<RoadNetwork>("parking_lot");
-  const double w = kLaneWidth;
   const auto Y = LineType::kContinuousYellow;
   const auto W = LineType::kContinuousWhite;
   const auto B = LineType::kBroken;
@@ -110,19 +113,7 @@ std::shared_ptr<const RoadNetwork> build_parking_lot_first() {
 
   auto add = [&](const std::string& name, std::vector<Lane> lanes, LineType left, LineType right,
                  bool sidewalk) {
-    Road r;
-    r.name = name;
-    r.lanes = std::move(lanes);
-    set_lines(r.lanes, left, B, right);
-    r.sidewalk_right = sidewalk;
-    return net->add_road(std::move(r));
-  };
-  auto straight = [&](Vec2 a, Vec2 b) {
-    return std::vector<Lane>{Lane::straight_between(a, b, w)};
-  };
-  auto arc = [&](Vec2 start, double heading, double radius, double sweep_deg, int turn) {
-    RoadPen pen(start, heading, 1, w);
-    return pen.arc(radius, sweep_deg, turn);
+    return add_lot_road(*net, name, std::move(lanes), left, right, sidewalk);
   };
 
   // Entrance / exit on the west side.
