@@ -125,6 +125,7 @@ TrainConfig from_saved_proto(const proto::Experiment& saved) {
   if (!scene.has_uniform_vehicles()) scene.set_uniform_vehicles(true);
   if (!scene.has_line_contact_at_centre()) scene.set_line_contact_at_centre(true);
   if (!scene.has_road_network_version()) scene.set_road_network_version(1);
+  if (!scene.has_yaw_rate_from_body()) scene.set_yaw_rate_from_body(true);
   if (!e.has_num_envs()) e.set_num_envs(1);
   if (!e.has_fragment_length()) e.set_fragment_length(0);
   return from_proto(e);

@@ -61,6 +61,9 @@ struct AgentState {
   double z = 0;  // height of the chassis floor (a placed vehicle falls onto its wheels)
   double engine_force = 0, brake_force = 0;  // this vehicle's, per wheel (VehicleParams)
   double last_x = 0, last_y = 0, last_heading = 0;
+  // The heading one physics substep before the end of this step and of the last one: MetaDrive's
+  // yaw rate reads its node's heading, which lags the body by a substep (yaw_rate_from_body).
+  double lagged_heading = 0, last_lagged_heading = 0;
   float last_action[2] = {0.0f, 0.0f};
   float action_before_last[2] = {0.0f, 0.0f};  // MetaDrive's observation reads this one
   int age = 0;                                 // env steps since spawn

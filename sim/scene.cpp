@@ -200,7 +200,7 @@ AgentState* Scene::spawn(int road, int lane, double s, double l, double heading_
   a.coord = {s, l};
   a.x = a.last_x = p.x;
   a.y = a.last_y = p.y;
-  a.heading = a.last_heading = h;
+  a.heading = a.last_heading = a.lagged_heading = a.last_lagged_heading = h;
   a.speed_kmh = speed * 3.6;
   a.spawned_now = true;
   for (int r : route) a.route_length += net.road(r).lanes[0].length();
@@ -284,6 +284,7 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
     a.last_x = a.x;
     a.last_y = a.y;
     a.last_heading = a.heading;
+    a.last_lagged_heading = a.lagged_heading;
     if (!a.rule_based) result_agent_index_.push_back(static_cast<int>(i));
   }
   std::fill(vehicle_to_agent_.begin(), vehicle_to_agent_.end(), -1);
@@ -294,6 +295,9 @@ const StepResult& Scene::step(std::span<const AgentAction> actions) {
   }
   const auto t_physics = Clock::now();
   for (int k = 0; k < config_.substeps; ++k) {
+    if (k + 1 == config_.substeps)
+      for (AgentState& a : agents_)
+        if (a.alive()) a.lagged_heading = physics_->state(a.vehicle).heading;
     physics_->substep(config_.physics_dt);
     for (auto [h0, h1] : physics_->contacts()) {
       const bool two_vehicles = h0 >= 0 && h1 >= 0;  // else a booth (handle -1 - index)

@@ -71,6 +71,9 @@ struct SceneConfig {
   // A continuous line is touched when a chassis corner crosses its centre, instead of its body's
   // edge 0.0375 m before it (MetaDrive's line bodies are 0.075 m wide).
   bool line_contact_at_centre = false;
+  // The ego state's yaw rate from the body's heading change over the step, instead of from
+  // headings one physics substep old at both ends, as MetaDrive's node heading lags its body's.
+  bool yaw_rate_from_body = false;
   // The road networks' version (kLatestRoadNetwork above); older runs read 1.
   int road_network_version = kLatestRoadNetwork;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:

@@ -72,7 +72,9 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
   const float* prev = md ? a.action_before_last : a.last_action;
   *o++ = unit((prev[0] + 1.0) * 0.5);
   *o++ = unit((prev[1] + 1.0) * 0.5);
-  *o++ = unit(std::abs(wrap_angle(a.heading - a.last_heading)) / 0.1);
+  const double turned = config_.yaw_rate_from_body ? a.heading - a.last_heading
+                                                   : a.lagged_heading - a.last_lagged_heading;
+  *o++ = unit(std::abs(wrap_angle(turned)) / 0.1);
   if (layout.lane_line_rays > 0) {
     lane_line_detector_->scan(a.x, a.y, detector_heading, layout.lane_line_rays,
                               layout.lane_line_range, o);

@@ -21,6 +21,7 @@ proto::SceneSection to_section(const SceneConfig& c) {
   s.set_spawn_slots_from_road_start(c.spawn_slots_from_road_start);
   s.set_uniform_vehicles(c.uniform_vehicles);
   s.set_line_contact_at_centre(c.line_contact_at_centre);
+  s.set_yaw_rate_from_body(c.yaw_rate_from_body);
   s.set_road_network_version(c.road_network_version);
   s.set_lidar_range(c.lidar_range);
   s.set_lidar_rays(c.lidar_rays);
@@ -54,6 +55,7 @@ void apply_section(const proto::SceneSection& s, SceneConfig& c) {
     c.spawn_slots_from_road_start = s.spawn_slots_from_road_start();
   if (s.has_uniform_vehicles()) c.uniform_vehicles = s.uniform_vehicles();
   if (s.has_line_contact_at_centre()) c.line_contact_at_centre = s.line_contact_at_centre();
+  if (s.has_yaw_rate_from_body()) c.yaw_rate_from_body = s.yaw_rate_from_body();
   if (s.has_road_network_version()) c.road_network_version = s.road_network_version();
   if (s.has_lidar_range()) c.lidar_range = s.lidar_range();
   if (s.has_lidar_rays()) c.lidar_rays = s.lidar_rays();

@@ -107,17 +107,27 @@ std::optional<ManualSpawn> placement(const RoadNetwork& net, const TraceRow& r) 
 }
 
 // The trace does not record destinations: take the reachable one whose navigation values
-// (the next checkpoints) best match the agent's first observation in MetaDrive.
+// (the next checkpoints) best match the agent's first observation in MetaDrive. Routes that
+// share their first checkpoints tie there (every exit of the Roundabout), so where the agent's
+// last pose in the trace lies on one of our roads past its spawn road (`later_road`), only
+// destinations whose route passes that road are candidates.
 // `taken`: destinations that only one agent may hold (a parking space) and an agent placed
 // before holds.
 int infer_destination(Scene& probe, const ManualSpawn& m, const TraceRow& r,
-                      const BlockError* navigation, const std::set<int>& taken) {
-  const auto& candidates = probe.network().reachable_destinations(m.road);
+                      const BlockError* navigation, const std::set<int>& taken, int later_road) {
+  const RoadNetwork& net = probe.network();
+  const auto& candidates = net.reachable_destinations(m.road);
   if (!navigation || r.obs.empty() || candidates.empty()) return -1;
+  auto passes = [&](int d) {
+    const std::vector<int>& route = net.route(m.road, d);
+    return std::find(route.begin(), route.end(), later_road) != route.end();
+  };
+  const bool by_route = later_road >= 0 && later_road != m.road &&
+                        std::any_of(candidates.begin(), candidates.end(), passes);
   int best = -1;
   double best_err = std::numeric_limits<double>::infinity();
   for (int d : candidates) {
-    if (taken.count(d)) continue;
+    if (taken.count(d) || (by_route && !passes(d))) continue;
     ManualSpawn c = m;
     c.destination = d;
     try {
@@ -213,6 +223,15 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
   for (const BlockError& b : rep.obs_blocks)
     if (b.name == "navigation") navigation = &b;
 
+  // Each agent's last trustworthy row: its last, or the one before its ending (MetaDrive has
+  // already recycled a vehicle that arrived, so the ending row's pose may be another's).
+  std::map<std::string, const TraceRow*> last_row;
+  for (const TraceRow& r : trace.rows) {
+    auto it = last_row.find(r.agent);
+    if (it != last_row.end() && it->second->done) continue;
+    if (r.done && it != last_row.end()) continue;
+    last_row[r.agent] = &r;
+  }
   // A trace row's agent as a placement of ours (nullopt, counted, when on none of our lanes).
   std::set<int> taken;  // the parking spaces the initial agents head for, one agent each
   auto spawn_for = [&](const TraceRow& r) {
@@ -221,7 +240,8 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
       ++rep.unplaced;
       return m;
     }
-    m->destination = infer_destination(probe, *m, r, navigation, taken);
+    const auto later = placement(scene.network(), *last_row.at(r.agent));
+    m->destination = infer_destination(probe, *m, r, navigation, taken, later ? later->road : -1);
     if (c.uniform_vehicles) m->engine_force = m->brake_force = 0;  // the scene's fixed forces
     return m;
   };
@@ -260,6 +280,11 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
 
   std::map<std::string, int> md_end_step;
   std::map<std::string, std::string> md_end_reason;
+  struct OurPlace {
+    std::string road, destination;
+    double s = -1;
+  };
+  std::map<std::string, OurPlace> ours_at_md_end;
   std::map<AgentId, OurEnd> our_end;
   std::vector<AgentAction> actions;
   for (int t = 1; t <= trace.last_step; ++t) {
@@ -279,6 +304,13 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
       if (r.done && !md_end_step.count(r.agent)) {
         md_end_step[r.agent] = t;
         md_end_reason[r.agent] = metadrive_reasons(r);
+        auto id = id_of.find(r.agent);
+        if (const AgentState* a = id == id_of.end() ? nullptr : scene.agent(id->second)) {
+          const RoadNetwork& net = scene.network();
+          ours_at_md_end[r.agent] = {a->road >= 0 ? net.road(a->road).name : "",
+                                     a->destination >= 0 ? net.road(a->destination).name : "",
+                                     a->road >= 0 ? a->coord.s : -1};
+        }
       }
       auto it = id_of.find(r.agent);
       if (!r.has_action || it == id_of.end()) continue;
@@ -353,6 +385,11 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
     auto md = md_end_step.find(agent);
     if (md != md_end_step.end())
       e.metadrive_step = md->second, e.metadrive_reasons = md_end_reason[agent];
+    if (auto at = ours_at_md_end.find(agent); at != ours_at_md_end.end()) {
+      e.ours_road_at_md_end = at->second.road;
+      e.ours_destination = at->second.destination;
+      e.ours_s_at_md_end = at->second.s;
+    }
     auto ours = our_end.find(id->second);
     if (ours != our_end.end()) e.ours_step = ours->second.step, e.ours_reason = ours->second.reason;
     const bool md_in = e.metadrive_step >= 0 && e.metadrive_step <= o.done_window;
@@ -374,7 +411,7 @@ ReplayReport replay_trace(const Trace& trace, const ReplayOptions& o) {
 
 std::string to_json(const ReplayReport& r, bool with_endings) {
   std::string s = "{";
-  char buf[256];
+  char buf[512];
   auto num = [&](const char* key, std::optional<double> v) {
     if (v && std::isfinite(*v))
       std::snprintf(buf, sizeof buf, "\"%s\": %.6g, ", key, *v);
@@ -435,9 +472,11 @@ std::string to_json(const ReplayReport& r, bool with_endings) {
         const EndingComparison& e = r.endings[k];
         std::snprintf(buf, sizeof buf,
                       "%s{\"agent\": \"%s\", \"metadrive\": [%d, \"%s\"], \"ours\": [%d, \"%s\"], "
-                      "\"agree\": %s}",
+                      "\"agree\": %s, \"ours_at_metadrive_end\": {\"road\": \"%s\", \"s\": %.2f, "
+                      "\"destination\": \"%s\"}}",
                       k ? ", " : "", e.agent.c_str(), e.metadrive_step, e.metadrive_reasons.c_str(),
-                      e.ours_step, e.ours_reason.c_str(), e.agree ? "true" : "false");
+                      e.ours_step, e.ours_reason.c_str(), e.agree ? "true" : "false",
+                      e.ours_road_at_md_end.c_str(), e.ours_s_at_md_end, e.ours_destination.c_str());
         s += buf;
       }
       s += "], ";

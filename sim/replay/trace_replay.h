@@ -27,6 +27,10 @@ struct EndingComparison {
   int ours_step = -1;
   std::string ours_reason;
   bool agree = false;
+  // Ours when MetaDrive's agent ended: the road it is on (empty: off every lane), its s there,
+  // and its destination road, so that an ending one side only can be read.
+  std::string ours_road_at_md_end, ours_destination;
+  double ours_s_at_md_end = -1;
 };
 
 struct ReplayReport {

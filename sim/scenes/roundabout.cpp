@@ -10,6 +10,7 @@ namespace copo::sim {
 namespace {
 
 constexpr double kArmLength = 60.0;
+constexpr double kWestTail = 10.0;  // MetaDrive's first block's lead-in road
 
 struct Pose {
   Vec2 p;
@@ -84,8 +85,11 @@ static std::shared_ptr<const RoadNetwork> build_roundabout(int version) {
     r_in.spawn = true;
     if (k == 0) r_in.spawn_from = 10.0;  // the road from the origin (RoadNetwork: spawn_from)
     arm_in[k] = net->add_road(std::move(r_in));
+    // MetaDrive's west arm is its first block: a 10 m road and a 50 m one each way, and the way
+    // out ends at the 50 m road (its destination, so arrival is 10 m earlier than at x = 0).
+    const double out_length = md && k == 0 ? kArmLength - kWestTail : kArmLength;
     Road r_out = make(
-        arm + "_out", arm_out0, [](RoadPen& p) { return p.straight(kArmLength); }, Y, W, true);
+        arm + "_out", arm_out0, [&](RoadPen& p) { return p.straight(out_length); }, Y, W, true);
     r_out.destination = true;
     arm_out[k] = net->add_road(std::move(r_out));
     entry[k] = net->add_road(make(
@@ -99,6 +103,18 @@ static std::shared_ptr<const RoadNetwork> build_roundabout(int version) {
     ring_b[k] = net->add_road(make(
         arm + "_ring_b", split0, [](RoadPen& p) { return p.arc(31.09, 40, +1); }, W, ring_b_right,
         false));
+  }
+  if (md) {
+    // The west way out's last 10 m (MetaDrive's road "->>" to "->"), past the destination.
+    RoadPen pen(arm_out0.p + unit_vector(arm_out0.heading) * (kArmLength - kWestTail),
+                arm_out0.heading, 2, w);
+    Road tail;
+    tail.name = "west_out_tail";
+    tail.lanes = pen.straight(kWestTail);
+    set_lines(tail.lanes, Y, LineType::kBroken, W);
+    tail.sidewalk_right = true;
+    tail.arm = 0;
+    net->connect(arm_out[0], net->add_road(std::move(tail)));
   }
   for (int k = 0; k < 4; ++k) {
     // Traffic on the ring has the right of way over entering traffic.

@@ -47,6 +47,13 @@ foreach(scene intersection roundabout tollgate bottleneck parking_lot)
                    --copo-replay $<TARGET_FILE:copo_replay> --scene ${scene} --check
                    --metadrive ${FIDELITY_DATA}/geometry/${md}.json.gz)
 endforeach()
+# A trained policy's drive in MetaDrive (our roundabout_copo_s0 export, episode seed 1000, 240
+# steps): its traffic has what random actions never reach, arrivals and crashes into vehicles
+# standing after their own crash.
+add_test(NAME fidelity_drive_roundabout
+         COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
+                 --copo-replay $<TARGET_FILE:copo_replay> --scene roundabout --check drive
+                 ${FIDELITY_DATA}/drive/roundabout_copo_s0_seed1000_240.csv.gz)
 get_property(fidelity_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${fidelity_tests})
   list(FIND FIDELITY_GAPS ${t} gap)

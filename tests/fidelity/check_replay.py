@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
 """Replays MetaDrive 0.2.5 traces with copo_replay and checks the fidelity thresholds.
 
-  check_replay.py --copo-replay BIN --scene NAME --check dynamics|observations|endings TRACE...
+  check_replay.py --copo-replay BIN --scene NAME --check dynamics|observations|endings|drive TRACE...
 
 dynamics:      pos_err_m <= 0.1 at step 50 and <= 0.5 at step 200, heading within 1 degree and
                speed within 0.5 km/h over the first 50 steps (single-vehicle traces);
 observations:  at step 0 the ego state within 1e-3, and the lidar and detectors within 0.01;
 endings:       done_agreement >= 0.9 (multi-agent traces).
+drive:         a trained policy's drive (drive_our_policies.py --trace-out), over the whole trace:
+               done_agreement >= 0.9 (its crashes into standing vehicles and its arrivals), and
+               wherever an agent's pose agrees with MetaDrive's, at most 1 % of its ego-state
+               values more than 0.01 apart (the lidar's share is left out: it follows the
+               neighbours' poses, which drift apart).
 Prints one line per trace and exits 1 when any is outside.
 """
 import argparse
@@ -21,12 +26,18 @@ LIMITS = {
                      ("obs_err_max_by_block.side_detector", 0.01),
                      ("obs_err_max_by_block.lane_line_detector", 0.01)],
     "endings": [("done_agreement", -0.9)],  # negative: a lower bound
+    "drive": [("done_agreement", -0.9), ("obs_err_later_by_block.ego.3", 0.01)],
 }
+# copo_replay's own arguments per check (the drive's endings over the whole trace).
+ARGS = {"drive": ["--done-window", "100000"]}
 
 
 def lookup(report, path):
     v = report
     for key in path.split("."):
+        if isinstance(v, list) and key.isdigit() and int(key) < len(v):
+            v = v[int(key)]  # obs_err_later_by_block: [max, column, mean, share over 0.01]
+            continue
         if not isinstance(v, dict) or key not in v:
             return None
         v = v[key]
@@ -42,8 +53,8 @@ def main():
     a = ap.parse_args()
     failed = 0
     for trace in a.traces:
-        out = subprocess.run([a.copo_replay, "--scene", a.scene, "--trace", trace, "--json"],
-                             capture_output=True, text=True)
+        out = subprocess.run([a.copo_replay, "--scene", a.scene, "--trace", trace, "--json"] +
+                             ARGS.get(a.check, []), capture_output=True, text=True)
         if out.returncode != 0:
             print("FAIL %s: copo_replay exited %d: %s" % (trace, out.returncode, out.stderr.strip()))
             failed += 1

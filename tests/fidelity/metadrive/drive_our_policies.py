@@ -95,7 +95,11 @@ def nearest_other(env, v):
                 near_heading_diff="%.3f" % math.remainder(o.heading_theta - v.heading_theta, 2 * math.pi))
 
 
-def run_episode(env, scene, policy, seed, deterministic=False, events=None, run="", lane_lines="metadrive"):
+def run_episode(env, scene, policy, seed, deterministic=False, events=None, run="", lane_lines="metadrive",
+                trace=None, trace_steps=0, trace_adapted=False):
+    """trace: a file to record the first trace_steps steps in as a trace (every row's observation
+    and the applied actions, for copo_replay --trace); trace_adapted: the observations as the
+    policy reads them (obs_adapter.adapt) instead of MetaDrive's own."""
     rng_lcf = np.random.RandomState(seed + 2000003)
     lcf = policy.lcf
     mean_u = lcf.mean_deg / 90.0 if lcf is not None else None
@@ -118,6 +122,26 @@ def run_episode(env, scene, policy, seed, deterministic=False, events=None, run=
                 u[k] = float(np.clip(rng_lcf.normal(mean_u, std_u), -1.0, 1.0)) if lcf else 0.0
 
     adopt(sorted(o, key=lambda s: int(s[5:])))
+    writer = None
+
+    def as_read(obs, vehicles):
+        if not trace_adapted:
+            return obs
+        out = {}
+        for k in obs:
+            v = env.vehicles.get(k) or vehicles.get(k)
+            st = obs_adapter.vehicle_state(v)
+            if rays is not None:
+                st["lane_line"] = rays.scan(v)
+            if toll is not None:  # the Tollgate's flags as of the last count (not advanced here)
+                st["toll_inside"], st["toll_steps"] = False, toll.steps.get(k, 0)
+            out[k] = obs_adapter.adapt(scene, obs[k], st)
+        return out
+
+    if trace is not None:
+        from trace_writer import TraceWriter
+        writer = TraceWriter(trace, env.env, len(next(iter(o.values()))))
+        writer.rows(0, as_read(o, {}))
     done = {}
     ended = {}
     raw_crash = raw_out = 0
@@ -142,6 +166,8 @@ def run_episode(env, scene, policy, seed, deterministic=False, events=None, run=
         vrefs = {k: env.vehicles[k] for k in live}
         o, r, d, info = env.step(actions)
         steps += 1
+        if writer is not None and steps <= trace_steps:
+            writer.rows(steps, as_read(o, vrefs), actions, r, d, info, vrefs)
         for k in actions:
             if k in info:
                 speed_sum += float(info[k].get("velocity", vrefs[k].speed))
@@ -243,7 +269,13 @@ def evaluate(args):
             for e in todo:
                 ep_seed = args.seed_base + e
                 events = [] if ev_w is not None else None
-                res = run_episode(env, scene, policy, ep_seed, args.deterministic, events, run, args.lane_lines)
+                trace = None
+                if args.trace_out and e == todo[0]:
+                    trace = open(args.trace_out.replace("{run}", run), "w", newline="")
+                res = run_episode(env, scene, policy, ep_seed, args.deterministic, events, run, args.lane_lines,
+                                  trace, args.trace_steps, args.trace_obs == "adapted")
+                if trace is not None:
+                    trace.close()
                 row = dict(scene=scene, run=run, algo=algo, seed=seed, episode=e, episode_seed=ep_seed, mode=mode, **res)
                 w.writerow({k: ("%.6g" % v if isinstance(v, float) else v) for k, v in row.items()})
                 f.flush()
@@ -324,6 +356,14 @@ def main():
     ap.add_argument("--campaign", default=CAMPAIGN)
     ap.add_argument("--out", default=os.path.join(HERE, "results", "our_policies_in_metadrive.csv"))
     ap.add_argument("--events-out", default=None, help="optional CSV, one row per agent termination")
+    ap.add_argument("--trace-out", default=None,
+                    help="record each run's first episode as a trace here ({run} is replaced), in the shared "
+                         "format with every row's observation, for copo_replay --trace")
+    ap.add_argument("--trace-steps", type=int, default=300, help="steps of the episode --trace-out records")
+    ap.add_argument("--trace-obs", choices=["metadrive", "adapted"], default="metadrive",
+                    help="the trace's observations: MetaDrive's (compare with copo_replay, MetaDrive's "
+                         "conventions) or as our policy read them (copo_replay --set metadrive_ego_obs=false "
+                         "and the policy's own settings)")
     ap.add_argument("--summary", action="store_true", help="print the Markdown comparison table and exit")
     args = ap.parse_args()
     if args.summary:

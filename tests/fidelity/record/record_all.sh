@@ -47,4 +47,11 @@ $PY "$HERE/record_metadrive.py" --scene roundabout --seed 0 --obs all \
   --actions "$REF/multiagent/roundabout_seed0_actions.csv.gz" --steps 120 \
   --out "$tmp/roundabout_seed0_120.csv" > /dev/null 2>&1
 gzip -9n -c "$tmp/roundabout_seed0_120.csv" > "$OUT/multiagent_full/roundabout_seed0_120.csv.gz"
+# A trained policy's drive: our campaign's roundabout_copo_s0 export driving MetaDrive's Roundabout
+# (episode seed 1000, 240 steps; needs this project's Python package, build/python).
+mkdir -p "$OUT/drive"
+PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$ROOT/build/python" $PY "$ROOT/tests/fidelity/metadrive/drive_our_policies.py" \
+  --runs roundabout_copo_s0 --episodes 1 --out "$tmp/drive.csv" \
+  --trace-out "$tmp/drive_{run}.csv" --trace-steps 240 > /dev/null 2>&1
+gzip -9n -c "$tmp/drive_roundabout_copo_s0.csv" > "$OUT/drive/roundabout_copo_s0_seed1000_240.csv.gz"
 du -sh "$OUT"

@@ -16,8 +16,10 @@ import csv
 import gzip
 import importlib
 import os
+import sys
 
-import numpy as np
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "metadrive"))
+from trace_writer import TraceWriter  # noqa: E402
 
 SCENES = {
     "intersection": ("metadrive.envs.marl_envs.marl_intersection", "MultiAgentIntersectionEnv"),
@@ -26,7 +28,6 @@ SCENES = {
     "bottleneck": ("metadrive.envs.marl_envs.marl_bottleneck", "MultiAgentBottleneckEnv"),
     "parkinglot": ("metadrive.envs.marl_envs.marl_parking_lot", "MultiAgentParkingLotEnv"),
 }
-FLAGS = ["crash_vehicle", "crash_object", "crash_building", "out_of_road", "arrive_dest", "max_step"]
 
 
 def read_actions(path):
@@ -93,42 +94,14 @@ def main():
 
     os.makedirs(os.path.dirname(os.path.abspath(a.out)) or ".", exist_ok=True)
     with open(a.out, "w", newline="") as f:
-        w = csv.writer(f)
         obs = env.reset(force_seed=a.seed)
-        n = len(next(iter(obs.values())))
-        w.writerow(["step", "episode", "env_step", "agent", "x", "y", "heading", "speed_kmh",
-                    "speed_ms", "steering", "throttle_brake", "act_steering", "act_throttle",
-                    "reward", "cost", "done"] + FLAGS + ["max_engine_force", "max_brake_force",
-                                                          "obs_len"] + ["obs_%d" % i for i in range(n)])
-
-        seen = set()
-
-        def rows(step, obs, acts, rewards, dones, infos, vehicles):
-            for agent in sorted(obs, key=lambda k: (len(k), k)):
-                first = agent not in seen
-                seen.add(agent)
-                v = env.vehicles.get(agent) or vehicles.get(agent)
-                pos = v.position
-                info = infos.get(agent, {}) if infos else {}
-                act = acts.get(agent, ["", ""]) if acts else ["", ""]
-                o = np.asarray(obs[agent], dtype=np.float64).ravel()
-                values = ["%.9g" % x for x in o] if first or a.obs == "all" else [""] * len(o)
-                w.writerow([step, 0, env.episode_steps, agent, float(pos[0]), float(pos[1]),
-                            float(v.heading_theta), float(v.speed), float(v.speed) / 3.6,
-                            float(v.steering), float(getattr(v, "throttle_brake", 0.0)), act[0], act[1],
-                            "" if rewards is None else float(rewards.get(agent, float("nan"))),
-                            "" if infos is None else float(info.get("cost", float("nan"))),
-                            "" if dones is None else int(bool(dones.get(agent, False)))] +
-                           ["" if infos is None else int(bool(info.get(k, False))) for k in FLAGS] +
-                           ["%.9g" % v.config["max_engine_force"], "%.9g" % v.config["max_brake_force"],
-                            len(o) if values[0] else 0] + values)
-
-        rows(0, obs, None, None, None, None, {})
+        trace = TraceWriter(f, env, len(next(iter(obs.values()))), all_obs=a.obs == "all")
+        trace.rows(0, obs)
         for step in range(1, a.steps + 1):
             acts = {agent: action(step, agent) for agent in env.vehicles}
             vehicles = dict(env.vehicles)  # those that finish leave env.vehicles in step()
             obs, rewards, dones, infos = env.step(acts)
-            rows(step, obs, acts, rewards, dones, infos, vehicles)
+            trace.rows(step, obs, acts, rewards, dones, infos, vehicles)
             if dones.get("__all__"):
                 break
     env.close()
