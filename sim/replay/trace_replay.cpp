@@ -476,7 +476,8 @@ std::string to_json(const ReplayReport& r, bool with_endings) {
                       "\"destination\": \"%s\"}}",
                       k ? ", " : "", e.agent.c_str(), e.metadrive_step, e.metadrive_reasons.c_str(),
                       e.ours_step, e.ours_reason.c_str(), e.agree ? "true" : "false",
-                      e.ours_road_at_md_end.c_str(), e.ours_s_at_md_end, e.ours_destination.c_str());
+                      e.ours_road_at_md_end.c_str(), e.ours_s_at_md_end,
+                      e.ours_destination.c_str());
         s += buf;
       }
       s += "], ";
