@@ -4,7 +4,8 @@
 # as a job array with deploy/slurm/submit.sh, and checks that all 4 finish and that the dependent
 # collect job lists them; then submits one longer run, requeues it mid-run (scontrol requeue),
 # and checks that it resumed from its checkpoint (the log line, and env steps that go on rather
-# than start again). Stops the daemons at the end. Skipped (77) when not root or when Debian's
+# than start again); then runs one distributed training job (a learner and 2 actors, secured)
+# with deploy/slurm/distributed.sh. Stops the daemons at the end. Skipped (77) when not root or when Debian's
 # slurm-wlm and munge are not installed (deploy/bootstrap.sh installs them).
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -105,4 +106,23 @@ steps="$(tail -n +2 "$run/progress.csv" | cut -d, -f2 | tr '\n' ' ')"
 python3 -c "import sys; s=[int(x) for x in sys.argv[1].split()]; sys.exit(0 if s == sorted(s) and len(s) == len(set(s)) and s[-1] == 16000 else 1)" "$steps" \
   || fail "progress.csv env steps are not one run going on: $steps"
 echo "slurm_test: requeued at $before env steps, $resumed, finished at 16000 in $(($(date +%s) - t0)) s"
+
+# 3. One distributed run through sbatch: the learner and 2 actors (one node here), the peers from
+#    Slurm's node list, DDS Security material made by the job in the run directory.
+drun="$D/runs_dist"
+job="$(bash "$ROOT/deploy/slurm/distributed.sh" --config "$ROOT/deploy/configs/intersection_copo.pbtxt" \
+  --nodes 1 --actors-per-node 2 --steps 3200 --run-dir "$drun" -- --time=00:10:00)" \
+  || fail "distributed.sh failed"
+for _ in $(seq 1 300); do
+  [ -n "$(squeue -h -j "$job" 2> /dev/null)" ] || break
+  sleep 1
+done
+[ -z "$(squeue -h -j "$job" 2> /dev/null)" ] || { scancel "$job"; fail "the distributed job did not end in 300 s"; }
+grep -q "the learner exited with 0" "$drun/job_$job.log" 2> /dev/null || { tail -20 "$drun/job_$job.log" "$drun/learner.log"; fail "the distributed job's learner did not exit cleanly"; }
+[ -f "$drun/security/ca_cert.pem" ] || fail "the job made no DDS Security material in its run directory"
+last="$(tail -1 "$drun/progress.csv" 2> /dev/null | cut -d, -f2)"
+[ "${last:-0}" -ge 3200 ] || fail "the distributed run stopped at ${last:-0} env steps, not 3200"
+actor_logs="$(ls "$drun"/actors_*/ 2> /dev/null | grep -c .)"
+[ "$actor_logs" -ge 2 ] || fail "the distributed run has $actor_logs actor logs, not 2"
+echo "slurm_test: distributed job (learner + 2 actors, secured) trained $last env steps in $(($(date +%s) - t0)) s"
 echo "slurm_test: PASS"
