@@ -170,5 +170,19 @@ TEST(ConfigSchema, SceneToolsParseTheSameSection) {
   EXPECT_EQ(sim::to_section(back).SerializeAsString(), sim::to_section(d).SerializeAsString());
 }
 
+// A field of the scene section (or its reward subsection) that SceneConfig does not map would be
+// read nowhere: to_section sets every one of them (sim/scene_section.cpp's field lists).
+TEST(ConfigSchema, EveryFieldOfTheSceneSectionIsMapped) {
+  const proto::SceneSection s = sim::to_section(sim::SceneConfig{});
+  for (const google::protobuf::Message* m :
+       {static_cast<const google::protobuf::Message*>(&s),
+        static_cast<const google::protobuf::Message*>(&s.reward())}) {
+    const auto* d = m->GetDescriptor();
+    for (int i = 0; i < d->field_count(); ++i)
+      EXPECT_TRUE(m->GetReflection()->HasField(*m, d->field(i)))
+          << d->full_name() << "." << d->field(i)->name() << " is not mapped onto SceneConfig";
+  }
+}
+
 }  // namespace
 }  // namespace copo::learner
