@@ -40,6 +40,7 @@
   X(lcf_gradient) \
   X(matmul) \
   X(precision) \
+  X(update_threads) \
   X(neighbourhood) \
   X(mean_field_radius) \
   X(concat_radius) \
@@ -127,6 +128,7 @@ TrainConfig from_saved_proto(const proto::Experiment& saved) {
   if (!scene.has_road_network_version()) scene.set_road_network_version(1);
   if (!scene.has_yaw_rate_from_body()) scene.set_yaw_rate_from_body(true);
   if (!e.has_num_envs()) e.set_num_envs(1);
+  if (!e.has_update_threads()) e.set_update_threads(1);
   if (!e.has_fragment_length()) e.set_fragment_length(0);
   return from_proto(e);
 }
@@ -137,6 +139,7 @@ std::string training_difference(const TrainConfig& saved, const TrainConfig& res
     e->clear_max_env_steps();
     e->clear_matmul();
     e->clear_precision();
+    e->clear_update_threads();  // the same update, rounded differently
   }
   // Field by field (the scene section's fields prefixed "scene."), in declaration order.
   std::function<std::string(const google::protobuf::Message&, const google::protobuf::Message&,

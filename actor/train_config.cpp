@@ -105,6 +105,8 @@ void validate(const TrainConfig& c) {
           "must be onednn or eigen, got '" + c.matmul + "'");
   require(c.precision == "auto" || c.precision == "fp32" || c.precision == "bf16", "precision",
           "must be auto, fp32 or bf16, got '" + c.precision + "'");
+  require(c.update_threads == 1 || c.update_threads == 2, "update_threads",
+          "must be 1 or 2, got " + std::to_string(c.update_threads));
   require(c.matmul == "onednn" || c.precision != "bf16", "precision",
           "bf16 needs matmul: \"onednn\" (the Eigen reference is fp32)");
 }

@@ -66,6 +66,11 @@ struct TrainConfig {
   // "auto", "fp32" or "bf16" (common/nn/dnnl_gemm.h). Actors sample in fp32 either way.
   std::string matmul = "onednn";
   std::string precision = "auto";
+  // Threads of the update's tasks (oneDNN only): 2 computes the value nets beside the policy in
+  // each minibatch, and the LCF step's two policy gradients side by side, on a second, persistent
+  // thread; 1 runs them one after the other. Each product then runs on one thread. The two
+  // group the value nets' products differently, so their results differ by float rounding.
+  int update_threads = 2;
 
   double mean_field_radius = 10.0;  // MFPO neighbours
   double concat_radius = 40.0;      // CCPPO neighbours

@@ -92,8 +92,10 @@ LEARNER_ARGS+=(--config "$CONFIG" --run-dir "$RUN_DIR" --run-id "$RUN_ID" --doma
 [ "$LAG" -eq 0 ] && LEARNER_ARGS+=(--sync-actors "$ACTORS")
 [ -n "$STEPS" ] && LEARNER_ARGS+=(--steps "$STEPS")
 [ "$SNAPSHOT" -gt 0 ] && LEARNER_ARGS+=(--snapshot-every "$SNAPSHOT")
-# The learner's threads: the cores the actors leave (an oversubscribed OpenMP team waits on its
-# slowest thread), at least one.
+# The learner's threads for its products: the cores the actors leave (an oversubscribed OpenMP
+# team waits on its slowest thread), at least one. They are shared by the update's tasks
+# (update_threads, default 2: the second task's thread sleeps while the learner waits, so beside
+# the actors it takes only the update's share of a core).
 if [ "$LEARNER_THREADS" -eq 0 ]; then
   LEARNER_THREADS=$(( $(nproc) - ACTORS ))
   [ "$LEARNER_THREADS" -ge 1 ] || LEARNER_THREADS=1
@@ -107,7 +109,7 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-echo "run $RUN_ID: $ACTORS actor(s), the learner on $LEARNER_THREADS thread(s) ($(nproc) cores), logs in $RUN_DIR" >&2
+echo "run $RUN_ID: $ACTORS actor(s), the learner's products on $LEARNER_THREADS thread(s) shared by its update's tasks (its log says how many; $(nproc) cores), logs in $RUN_DIR" >&2
 "$BUILD/learner/copo_learner" "${LEARNER_ARGS[@]}" > >(tee -a "$RUN_DIR/learner.log") 2>&1 &
 LEARNER=$!
 PIDS+=("$LEARNER")

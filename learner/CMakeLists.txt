@@ -1,7 +1,7 @@
 # The learner core: PPO / CoPO losses, advantages, sampling and the single-process trainer.
 # The learner: CoPO / IPO updates, checkpoints and exports, the run directory's outputs
 # (actor/CMakeLists.txt has what it shares with the actors).
-add_library(copo_learner_core STATIC copo_trainer.cpp network_backend.cpp checkpoint.cpp
+add_library(copo_learner_core STATIC copo_trainer.cpp network_backend.cpp task_worker.cpp checkpoint.cpp
                                      policy_export.cpp weights_import.cpp progress_log.cpp
                                      ends_log.cpp
                                      eval_protocols.cpp run_output.cpp local_trainer.cpp)

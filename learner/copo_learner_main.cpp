@@ -43,18 +43,21 @@ int main(int argc, char** argv) {
                  "larger fragments are refused as oversized")
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", threads,
-                 "GEMM threads of the update (default: OMP_NUM_THREADS, else the cores); a "
-                 "synchronous run is bit-reproducible for the same seed and thread count")
+                 "the update's threads (default: OMP_NUM_THREADS, else the cores), shared by its "
+                 "update_threads tasks; a synchronous run is bit-reproducible for the same seed "
+                 "and threads")
       ->check(CLI::Range(1, 256));
   app.add_option("--log-level", log_level, "log level");
   copo::dds::add_dds_flags(app, dds);
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging(log_level);
-    spdlog::info("learner: {} GEMM threads", L::use_gemm_threads(threads));
+    const L::TrainConfig config = L::load_experiment_file(config_path);
+    spdlog::info("learner: {} update task(s), {} GEMM thread(s) each", config.update_threads,
+                 L::use_learner_threads(threads, config.update_threads));
     s.dds = copo::dds::resolve_dds_flags(dds, "learner");
     s.output.resumed = !s.resume.empty();
-    L::Learner learner(s, L::load_experiment_file(config_path), steps);
+    L::Learner learner(s, config, steps);
     copo::install_stop_handlers();
     learner.run();
   } catch (const std::exception& e) {

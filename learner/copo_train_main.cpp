@@ -35,8 +35,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--run-dir", out.run_dir, "where progress.csv and checkpoint.bin are written");
   app.add_option("--threads", threads,
-                 "GEMM threads of the update (default: OMP_NUM_THREADS, else the cores); a run "
-                 "is bit-reproducible for the same seed and thread count")
+                 "the update's threads (default: OMP_NUM_THREADS, else the cores), shared by its "
+                 "update_threads tasks; a run is bit-reproducible for the same seed and threads")
       ->check(CLI::Range(1, 256));
   app.add_option("--log-level", log_level, "log level");
   CLI11_PARSE(app, argc, argv);
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
         copo::write_file_atomically(write_config, L::experiment_text(merged));
       return 0;
     }
-    const int gemm_threads = L::use_gemm_threads(threads);
+    const int gemm_threads = L::use_learner_threads(threads, c.update_threads);
     L::LocalTrainer trainer(c);
     if (!resume_path.empty()) {
       trainer.restore(L::read_checkpoint_file(resume_path));

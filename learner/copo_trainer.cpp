@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <tuple>
+#include <utility>
 
 #include "actor/experiment_config.h"
 #include "common/logging.h"
@@ -38,6 +39,24 @@ void shuffle(std::vector<int>& idx, Rng& rng) {
 }
 
 }  // namespace
+
+// Joins a running worker task on the way out of a scope that throws, so that the task never
+// outlives the locals it reads.
+struct JoinOnThrow {
+  TaskWorker* worker;
+  bool armed = true;
+  ~JoinOnThrow() {
+    if (!armed || !worker) return;
+    try {
+      worker->wait();
+    } catch (...) {  // the first error is the one propagating
+    }
+  }
+  void join() {
+    armed = false;
+    if (worker) worker->wait();
+  }
+};
 
 StreamTargets compute_stream_targets(const Batch& batch, int stream, const Vec<float>& values,
                                      const Vec<float>& bootstrap_values, double gamma,
@@ -118,6 +137,8 @@ CopoTrainer::CopoTrainer(const TrainConfig& config)
   old_policy_ = policy_;
   // values_ is complete: the backend keeps pointers to its elements.
   backend_ = make_network_backend(config_, &policy_, &old_policy_, &values_);
+  if (config_.update_threads >= 2 && backend_->concurrent())
+    worker_ = std::make_unique<TaskWorker>();
 }
 
 void CopoTrainer::predict_values(const Batch& b, Vec<float> out[3], Vec<float> boot[3]) {
@@ -222,6 +243,16 @@ IterationStats CopoTrainer::update(const Batch& b) {
   std::vector<int> idx(n);
   std::iota(idx.begin(), idx.end(), 0);
   const int streams = copo ? 3 : 1;
+  // With a worker, each minibatch's value nets [split, streams) train on it while this thread
+  // trains the policy and nets [0, split): CoPO's value nets 1 and 2 there, the policy and net 0
+  // here (about equal work); one value net there otherwise. Their losses and optimisers are
+  // independent within a minibatch, so this is one join per minibatch.
+  const int split = !worker_ ? streams : streams > 1 ? 1 : 0;
+  if (worker_) {
+    if (split > 0) backend_->load_values(0, split);
+    backend_->load_values(split, streams - split);
+  }
+  long worker_skips = 0;
   double kl_sum = 0.0, clip_sum = 0.0, ploss_sum = 0.0, vloss_sum[3] = {0, 0, 0};
   int minibatches = 0;
   bool first_minibatch = true;
@@ -238,6 +269,33 @@ IterationStats CopoTrainer::update(const Batch& b) {
       const Vec<float> logp_b = gather(logp_base, idx, begin, end),
                        a = gather(adv, idx, begin, end);
       const Vec<float> w = weights ? gather(*weights, idx, begin, end) : Vec<float>();
+      // Value nets [first, first + count): loss, gradient, Adam step (vloss_sum[s] and each net's
+      // optimiser belong to one thread).
+      auto value_step = [&](int first, int count, long* skips) {
+        if (count <= 0) return;
+        const ValueGradient loss = [&](int s, const Vec<float>& pred, Vec<float>& d_v) {
+          const double vl = clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
+                                                      gather(t[s].targets, idx, begin, end),
+                                                      config_.vf_clip, d_v);
+          if (last_epoch) vloss_sum[s] += vl;
+        };
+        if (worker_)
+          backend_->values_gradient(critic_in, first, count, loss);
+        else
+          backend_->values_gradient(critic_in, count, loss);
+        for (int s = first; s < first + count; ++s) {
+          if (nn::all_finite(values_[s].grads().data(), values_[s].grads().size()))
+            adams_[1 + s].step(values_[s].params(), values_[s].grads());
+          else
+            ++*skips;
+        }
+        if (worker_)
+          backend_->load_values(first, count);
+        else
+          backend_->load_values();
+      };
+      JoinOnThrow join{worker_.get()};
+      if (worker_) worker_->run([&] { value_step(split, streams - split, &worker_skips); });
       PolicyLossStats ps;
       backend_->gradient(PolicyNet::kCurrent, obs, [&](const Mat<float>& out, int, Mat<float>& d) {
         if (first_minibatch) {
@@ -258,20 +316,9 @@ IterationStats CopoTrainer::update(const Batch& b) {
       } else {
         ++st.skipped_steps;
       }
-      backend_->values_gradient(
-          critic_in, streams, [&](int s, const Vec<float>& pred, Vec<float>& d_v) {
-            const double vl = clipped_value_loss<float>(pred, gather(t[s].values, idx, begin, end),
-                                                        gather(t[s].targets, idx, begin, end),
-                                                        config_.vf_clip, d_v);
-            if (last_epoch) vloss_sum[s] += vl;
-          });
-      for (int s = 0; s < streams; ++s) {
-        if (nn::all_finite(values_[s].grads().data(), values_[s].grads().size()))
-          adams_[1 + s].step(values_[s].params(), values_[s].grads());
-        else
-          ++st.skipped_steps;
-      }
-      backend_->load_values();
+      value_step(0, split, &st.skipped_steps);
+      join.join();
+      st.skipped_steps += std::exchange(worker_skips, 0);
       if (last_epoch) {
         kl_sum += ps.mean_kl;
         clip_sum += ps.clip_fraction;
@@ -335,6 +382,21 @@ std::vector<float> CopoTrainer::old_log_prob_gradient(const Mat<float>& obs,
   return {old_policy_.grads().begin(), old_policy_.grads().end()};
 }
 
+double CopoTrainer::lcf_step_size(const Mat<float>& obs, const Mat<float>& actions,
+                                  const Vec<float>& logp_base, const Vec<float>* weights,
+                                  const Vec<float>& adv_g_std) {
+  if (!worker_)
+    return dot(surrogate_gradient(obs, actions, logp_base, weights, adv_g_std),
+               old_log_prob_gradient(obs, actions, nullptr));
+  // The two gradients are of different nets (the policy now, the policy at the update's start).
+  std::vector<float> g2;
+  JoinOnThrow join{worker_.get()};
+  worker_->run([&] { g2 = old_log_prob_gradient(obs, actions, nullptr); });
+  const std::vector<float> g1 = surrogate_gradient(obs, actions, logp_base, weights, adv_g_std);
+  join.join();
+  return dot(g1, g2);
+}
+
 double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
                                const Vec<float>* weights, const Vec<float>& adv_i,
                                const Vec<float>& adv_n, const Vec<float>& adv_g_std, double m,
@@ -346,10 +408,7 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
   // per_minibatch (the authors' code): g1, g2 and s from each LCF minibatch, the same samples as
   // its d mean(A_hat) / d(p, q); logged: the mean of the minibatches' s.
   const bool per_minibatch = config_.lcf_gradient == "per_minibatch";
-  double s = per_minibatch
-                 ? 0.0
-                 : dot(surrogate_gradient(b.obs, b.actions, logp_base, weights, adv_g_std),
-                       old_log_prob_gradient(b.obs, b.actions, nullptr));
+  double s = per_minibatch ? 0.0 : lcf_step_size(b.obs, b.actions, logp_base, weights, adv_g_std);
   double s_sum = 0.0;
   int minibatches = 0;
   // Ascend s * d mean(A_hat) / d(p, q) with Adam: minimise -s * mean(A_hat).
@@ -366,9 +425,8 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
         const Mat<float> obs = gather_cols(b.obs, idx, begin, end);
         const Mat<float> act = gather_cols(b.actions, idx, begin, end);
         const Vec<float> w = weights ? gather(*weights, idx, begin, end) : Vec<float>();
-        s = dot(surrogate_gradient(obs, act, gather(logp_base, idx, begin, end),
-                                   weights ? &w : nullptr, gather(adv_g_std, idx, begin, end)),
-                old_log_prob_gradient(obs, act, nullptr));
+        s = lcf_step_size(obs, act, gather(logp_base, idx, begin, end), weights ? &w : nullptr,
+                          gather(adv_g_std, idx, begin, end));
         s_sum += s;
         ++minibatches;
       }

@@ -14,6 +14,7 @@
 #include "common/proto/checkpoint.pb.h"
 #include "common/rl/lcf.h"
 #include "learner/network_backend.h"
+#include "learner/task_worker.h"
 
 namespace copo::learner {
 
@@ -119,6 +120,11 @@ class CopoTrainer {
   // The gradient of mean_j w_j log pi_old(a_j | o_j) (w_j = 1 without weights).
   std::vector<float> old_log_prob_gradient(const Mat<float>& obs, const Mat<float>& actions,
                                            const Vec<float>* weights);
+  // s = g1 . grad log pi_old over (obs, actions): the two gradients side by side on the worker
+  // and this thread when there is one.
+  double lcf_step_size(const Mat<float>& obs, const Mat<float>& actions,
+                       const Vec<float>& logp_base, const Vec<float>* weights,
+                       const Vec<float>& adv_g_std);
 
   TrainConfig config_;
   NetworkInputs inputs_;
@@ -131,6 +137,8 @@ class CopoTrainer {
   double kl_coef_;
   Rng rng_;
   std::unique_ptr<NetworkBackend> backend_;
+  // update_threads 2 with a backend that allows it: the second thread of the update's tasks.
+  std::unique_ptr<TaskWorker> worker_;
   long env_steps_ = 0, agent_steps_ = 0, iteration_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 
 #include "common/nn/dnnl_gemm.h"
 
@@ -16,6 +17,14 @@ inline int use_gemm_threads(int requested) {
     nn::set_matmul_threads(requested);
   }
   return Eigen::nbThreads();
+}
+
+// The learner's threads (`requested`; <= 0: OpenMP's default) shared by the update's tasks
+// (TrainConfig::update_threads): each task's products get requested / update_threads, at least
+// one. Returns the threads per product.
+inline int use_learner_threads(int requested, int update_threads) {
+  const int total = requested > 0 ? requested : Eigen::nbThreads();
+  return use_gemm_threads(std::max(1, total / std::max(1, update_threads)));
 }
 
 }  // namespace copo::learner

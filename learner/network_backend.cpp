@@ -1,10 +1,22 @@
 #include "learner/network_backend.h"
 
 #include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
 
 #include "common/nn/dnnl_mlp.h"
 
 namespace copo::learner {
+
+void NetworkBackend::values_gradient(const Mat<float>&, int, int, const ValueGradient&) {
+  throw std::logic_error(describe() + " computes the value nets only as one set");
+}
+void NetworkBackend::load_values(int, int) {
+  throw std::logic_error(describe() + " computes the value nets only as one set");
+}
+
 namespace {
 
 // The Eigen reference: whole batches through Mlp, as the learner always ran.
@@ -59,6 +71,7 @@ class DnnlBackend : public NetworkBackend {
         policy_(policy),
         old_(old_policy),
         values_(values),
+        precision_(p),
         fast_policy_(*policy, p),
         fast_old_(*old_policy, p),
         fast_values_(pointers(*values), p) {}
@@ -96,13 +109,16 @@ class DnnlBackend : public NetworkBackend {
   void gradient(PolicyNet net, const Mat<float>& x, const OutputGradient& loss) override {
     nn::DnnlMlp& m = pick(net);
     nn::Mlp<float>& target = net == PolicyNet::kOld ? *old_ : *policy_;
+    // Each net its own buffers: the LCF step runs both nets' gradients at once.
+    Mat<float>& out = out_[net == PolicyNet::kOld];
+    Mat<float>& d_out = d_out_[net == PolicyNet::kOld];
     const int n = static_cast<int>(x.cols()), outs = policy_->output_size();
     for (int begin = 0; begin < n; begin += chunk_) {
       const int len = std::min(chunk_, n - begin);
       const float* y = m.forward(x.data() + size_t(begin) * x.rows(), len);
-      out_ = Eigen::Map<const Mat<float>>(y, outs, len);
-      loss(out_, begin, d_out_);
-      m.backward(d_out_.data(), target.grads(), begin > 0);
+      out = Eigen::Map<const Mat<float>>(y, outs, len);
+      loss(out, begin, d_out);
+      m.backward(d_out.data(), target.grads(), begin > 0);
     }
   }
 
@@ -118,23 +134,71 @@ class DnnlBackend : public NetworkBackend {
   }
 
   void values_gradient(const Mat<float>& x, int count, const ValueGradient& loss) override {
-    const int n = static_cast<int>(x.cols());
-    std::vector<std::span<float>> grads;
-    for (int s = 0; s < count; ++s) grads.push_back((*values_)[s].grads());
-    dv_.resize(size_t(count) * std::min(n, chunk_));
-    for (int begin = 0; begin < n; begin += chunk_) {
-      const int len = std::min(chunk_, n - begin);
-      const float* v = fast_values_.forward(x.data() + size_t(begin) * x.rows(), len, count);
-      for (int s = 0; s < count; ++s) {
-        pred_ = Eigen::Map<const Vec<float>>(v + size_t(s) * len, len);
-        loss(s, pred_, d_v_);
-        std::copy(d_v_.data(), d_v_.data() + len, dv_.data() + size_t(s) * len);
-      }
-      fast_values_.backward(dv_.data(), grads, begin > 0);
-    }
+    values_gradient_of(fast_values_, whole_scratch_, 0, count, x, loss);
+  }
+
+  bool concurrent() const override { return true; }
+  void values_gradient(const Mat<float>& x, int first, int count,
+                       const ValueGradient& loss) override {
+    Part& part = value_part(first, count);
+    values_gradient_of(part.nets, part.scratch, first, count, x, loss);
+  }
+  void load_values(int first, int count) override {
+    std::vector<const nn::Mlp<float>*> nets;
+    for (int s = first; s < first + count; ++s) nets.push_back(&(*values_)[s]);
+    value_part(first, count).nets.load(nets);
   }
 
  private:
+  struct ValueScratch {
+    Vec<float> pred, d_v;
+    std::vector<float> dv;
+  };
+  struct Part {
+    nn::FusedValueNets nets;
+    ValueScratch scratch;
+  };
+
+  // Nets [first, first + count) of the value set, fused as one computation of their own (built
+  // on first use; a part's buffers are its own, so two parts can run at once).
+  Part& value_part(int first, int count) {
+    std::lock_guard<std::mutex> lock(parts_mutex_);
+    auto it = parts_.find({first, count});
+    if (it == parts_.end()) {
+      if (first < 0 || count < 1 || first + count > static_cast<int>(values_->size()))
+        throw std::invalid_argument("value nets " + std::to_string(first) + ".." +
+                                    std::to_string(first + count - 1) + " of " +
+                                    std::to_string(values_->size()));
+      std::vector<const nn::Mlp<float>*> nets;
+      for (int s = first; s < first + count; ++s) nets.push_back(&(*values_)[s]);
+      it = parts_
+               .emplace(std::pair{first, count},
+                        std::make_unique<Part>(Part{nn::FusedValueNets(nets, precision_), {}}))
+               .first;
+    }
+    return *it->second;
+  }
+
+  // The gradients of nets [first, first + count) through `fused` (which holds exactly those, or
+  // the whole set when first is 0).
+  void values_gradient_of(nn::FusedValueNets& fused, ValueScratch& sc, int first, int count,
+                          const Mat<float>& x, const ValueGradient& loss) {
+    const int n = static_cast<int>(x.cols());
+    std::vector<std::span<float>> grads;
+    for (int s = first; s < first + count; ++s) grads.push_back((*values_)[s].grads());
+    sc.dv.resize(size_t(count) * std::min(n, chunk_));
+    for (int begin = 0; begin < n; begin += chunk_) {
+      const int len = std::min(chunk_, n - begin);
+      const float* v = fused.forward(x.data() + size_t(begin) * x.rows(), len, count);
+      for (int k = 0; k < count; ++k) {
+        sc.pred = Eigen::Map<const Vec<float>>(v + size_t(k) * len, len);
+        loss(first + k, sc.pred, sc.d_v);
+        std::copy(sc.d_v.data(), sc.d_v.data() + len, sc.dv.data() + size_t(k) * len);
+      }
+      fused.backward(sc.dv.data(), grads, begin > 0);
+    }
+  }
+
   static std::vector<const nn::Mlp<float>*> pointers(const std::vector<nn::Mlp<float>>& v) {
     std::vector<const nn::Mlp<float>*> p;
     for (const auto& m : v) p.push_back(&m);
@@ -145,11 +209,13 @@ class DnnlBackend : public NetworkBackend {
   int chunk_;
   nn::Mlp<float>*policy_, *old_;
   std::vector<nn::Mlp<float>>* values_;
+  nn::Precision precision_;
   nn::DnnlMlp fast_policy_, fast_old_;
   nn::FusedValueNets fast_values_;
-  Mat<float> out_, d_out_;
-  Vec<float> pred_, d_v_;
-  std::vector<float> dv_;
+  Mat<float> out_[2], d_out_[2];  // per policy net: kCurrent, kOld
+  ValueScratch whole_scratch_;
+  std::mutex parts_mutex_;
+  std::map<std::pair<int, int>, std::unique_ptr<Part>> parts_;
 };
 
 }  // namespace

@@ -40,6 +40,16 @@ class NetworkBackend {
   virtual void values_forward(const Mat<float>& x, int count, Vec<float>* out) = 0;
   // The gradients of per-stream value losses over x, into each net's grads().
   virtual void values_gradient(const Mat<float>& x, int count, const ValueGradient& loss) = 0;
+
+  // Whether the policy, the old policy and a part of the value nets may run on different threads
+  // at once (each with its own buffers), for CopoTrainer's task-parallel update.
+  virtual bool concurrent() const { return false; }
+  // values_gradient of nets [first, first + count) only, as their own fused computation (its
+  // products differ from the whole set's in grouping only); then load_values(first, count)
+  // after their optimiser steps. Needs concurrent().
+  virtual void values_gradient(const Mat<float>& x, int first, int count,
+                               const ValueGradient& loss);
+  virtual void load_values(int first, int count);
 };
 
 // config.matmul "eigen": the reference; "onednn": precision from config.precision.

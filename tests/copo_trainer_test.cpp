@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <set>
 
+#include "actor/experiment_config.h"
+#include "common/config/config_error.h"
 #include "learner/gae.h"
 #include "learner/gemm_threads.h"
 #include "learner/local_trainer.h"
@@ -428,6 +431,65 @@ TEST(CopoTrainer, SameSeedAndThreadCountGiveBitIdenticalPolicies) {
   EXPECT_EQ(digest_after_two_iterations(1), one);
   EXPECT_EQ(digest_after_two_iterations(2), two);
   use_gemm_threads(threads);
+}
+
+// The task-parallel update (update_threads 2: the value nets beside the policy, the LCF step's
+// two gradients side by side) computes the serial update's products, the value nets grouped
+// differently: every network and the LCF equal the serial ones to float rounding after two
+// updates on the same batches, for CoPO (value nets 1 and 2 on the worker) and IPO (its one value
+// net there). And it is bit-identical to itself.
+TEST(CopoTrainer, TwoUpdateThreadsMatchOneToFloatRounding) {
+  for (Algorithm a : {Algorithm::kCopo, Algorithm::kIpo}) {
+    TrainConfig c = small_copo_config();
+    c.algorithm = a;
+    c.precision = "fp32";  // bf16 rounding would hide a wrong sum behind its own
+    // One thread per product, as the learner runs them: both threads then run products of the
+    // same shapes (a primitive shared between them gave results that changed from run to run).
+    const int threads = Eigen::nbThreads();
+    use_gemm_threads(1);
+    Sampler sampler(c);
+    Batch b1, b2;
+    sampler.collect_batch(CopoTrainer(c).policy(), LcfDistribution{}, b1);
+    sampler.collect_batch(CopoTrainer(c).policy(), LcfDistribution{}, b2);
+    auto train = [&](int update_threads) {
+      TrainConfig t = c;
+      t.update_threads = update_threads;
+      auto trainer = std::make_unique<CopoTrainer>(t);
+      trainer->update(b1);
+      trainer->update(b2);
+      return trainer;
+    };
+    const auto serial = train(1), parallel = train(2), again = train(2);
+    auto max_diff = [](const nn::Mlp<float>& x, const nn::Mlp<float>& y) {
+      float d = 0;
+      for (size_t i = 0; i < x.params().size(); ++i)
+        d = std::max(d, std::abs(x.params()[i] - y.params()[i]));
+      return d;
+    };
+    EXPECT_LT(max_diff(serial->policy(), parallel->policy()), 1e-5f) << algorithm_name(a);
+    for (int s = 0; s < (a == Algorithm::kCopo ? 3 : 1); ++s)
+      EXPECT_LT(max_diff(serial->value(s), parallel->value(s)), 1e-5f) << algorithm_name(a) << s;
+    EXPECT_NEAR(serial->lcf().p, parallel->lcf().p, 1e-6) << algorithm_name(a);
+    EXPECT_NEAR(serial->lcf().q, parallel->lcf().q, 1e-6) << algorithm_name(a);
+    // The parallel update moved the networks (the comparison is not of two untouched nets).
+    EXPECT_GT(max_diff(parallel->policy(), CopoTrainer(c).policy()), 1e-4f);
+    EXPECT_EQ(parameter_digest(parallel->policy()), parameter_digest(again->policy()));
+    for (int s = 0; s < 3; ++s)
+      EXPECT_EQ(parameter_digest(parallel->value(s)), parameter_digest(again->value(s)));
+    EXPECT_EQ(parallel->lcf().p, again->lcf().p);
+    EXPECT_EQ(parallel->lcf().q, again->lcf().q);
+    use_gemm_threads(threads);
+  }
+}
+
+// A checkpoint saved before update_threads existed resumes with the serial update.
+TEST(CopoTrainer, OlderConfigsKeepTheSerialUpdate) {
+  proto::Experiment e = to_proto(small_copo_config());
+  e.clear_update_threads();
+  EXPECT_EQ(from_saved_proto(e).update_threads, 1);
+  EXPECT_EQ(from_proto(e).update_threads, 2);
+  e.set_update_threads(3);
+  EXPECT_THROW(from_proto(e), ConfigError);
 }
 }  // namespace
 }  // namespace copo::learner

@@ -5,7 +5,6 @@
 #include <atomic>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <stdexcept>
 #include <tuple>
@@ -24,9 +23,17 @@ struct Entry {
 
 struct Runtime {
   dnnl::engine engine{dnnl::engine::kind::cpu, 0};
-  std::mutex mutex;
-  std::map<GemmDesc, std::shared_ptr<const Entry>> entries;
 };
+
+// The primitives, one cache per thread: one matmul primitive executed by two threads at once
+// gave results that changed from run to run (measured: the learner's two update threads, whose
+// products have the same shapes), and a primitive's work split (so its order of float sums) is
+// fixed for the OpenMP thread count it was created with, which the key therefore includes.
+using PrimitiveCache = std::map<std::pair<GemmDesc, int>, std::shared_ptr<const Entry>>;
+PrimitiveCache& thread_cache() {
+  thread_local PrimitiveCache cache;
+  return cache;
+}
 
 std::atomic<uint64_t> flops{0};
 
@@ -50,13 +57,14 @@ memory::desc md(const GemmDesc& d, int rows, int cols, const std::array<int64_t,
 // Shared: a caller keeps its entry even when the cache is cleared meanwhile.
 std::shared_ptr<const Entry> entry(const GemmDesc& d) {
   Runtime& r = runtime();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  auto it = r.entries.find(d);
-  if (it != r.entries.end()) return it->second;
+  PrimitiveCache& entries = thread_cache();
+  const std::pair<GemmDesc, int> key{d, omp_get_max_threads()};
+  auto it = entries.find(key);
+  if (it != entries.end()) return it->second;
   if (d.m <= 0 || d.k <= 0 || d.n <= 0 || d.batch <= 0)
     throw std::invalid_argument("gemm: empty or negative dimensions");
   // Batch remainders differ from one iteration to the next: keep the cache bounded.
-  if (r.entries.size() >= 1024) r.entries.clear();
+  if (entries.size() >= 1024) entries.clear();
   auto e = std::make_shared<Entry>();
   const auto in_type = d.bf16 ? memory::data_type::bf16 : memory::data_type::f32;
   e->a = md(d, d.m, d.k, d.a_strides, in_type);
@@ -73,7 +81,7 @@ std::shared_ptr<const Entry> entry(const GemmDesc& d) {
   e->pd = std::make_shared<dnnl::matmul::primitive_desc>(
       dnnl::matmul::desc(e->a, e->b, e->bias, e->c), attr, r.engine);
   e->prim = std::make_shared<dnnl::matmul>(*e->pd);
-  r.entries.emplace(d, e);
+  entries.emplace(key, e);
   return e;
 }
 

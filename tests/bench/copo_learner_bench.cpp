@@ -200,7 +200,10 @@ int main(int argc, char** argv) {
   app.add_option("--obs-dim", obs_dim, "observation size including the LCF feature")
       ->check(CLI::PositiveNumber);
   app.add_option("--hidden", hidden, "hidden units")->check(CLI::PositiveNumber);
-  app.add_option("--threads", threads, "threads of the matrix products")->check(CLI::Range(1, 256));
+  app.add_option("--threads", threads,
+                 "the learner's threads: 2 or more run the update's tasks on two threads "
+                 "(update_threads 2) with threads / 2 per product; 1 runs it on one")
+      ->check(CLI::Range(1, 256));
   app.add_option("--precision", precision, "the default configuration's precision: auto|fp32|bf16")
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   app.add_option("--lcf-gradient", lcf_gradient, "the LCF step")
@@ -214,7 +217,6 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     copo::init_logging("warn");
-    copo::learner::use_gemm_threads(threads);
     copo::Rng rng(1);
     const Batch batch = synthetic_batch(env_steps, agents, obs_dim, rng);
     copo::learner::TrainConfig c;
@@ -224,6 +226,9 @@ int main(int argc, char** argv) {
     c.hidden = hidden;
     c.precision = precision;
     c.lcf_gradient = lcf_gradient;
+    c.update_threads = threads >= 2 ? 2 : 1;
+    const int gemm_threads = std::max(1, threads / c.update_threads);
+    copo::learner::use_gemm_threads(gemm_threads);
     {
       copo::learner::LocalTrainer probe(c);
       if (probe.collector().obs_dim() != obs_dim)
@@ -234,9 +239,11 @@ int main(int argc, char** argv) {
     const UpdateTiming fast = time_update(c, batch);
     UpdateTiming one_thread = fast, loaded;
     if (threads > 1) {
+      copo::learner::TrainConfig c1 = c;
+      c1.update_threads = 1;
       copo::learner::use_gemm_threads(1);
-      one_thread = time_update(c, batch);
-      copo::learner::use_gemm_threads(threads);
+      one_thread = time_update(c1, batch);
+      copo::learner::use_gemm_threads(gemm_threads);
     }
     if (load > 0) {
       BusyLoad busy(load);
@@ -261,7 +268,8 @@ int main(int argc, char** argv) {
         "\"lcf_gradient\": \"%s\", \"num_envs\": %d, \"env_steps_per_batch\": %d, "
         "\"minibatch\": %d, \"hidden\": %d, \"load\": %d, \"update_loaded_s\": %.4f, "
         "\"update_1thread_s\": %.4f, "
-        "\"threads\": %d, \"samples\": %d, \"update_s\": %.4f, \"fp32_update_s\": %.4f, "
+        "\"threads\": %d, \"update_threads\": %d, \"gemm_threads\": %d, \"samples\": %d, "
+        "\"update_s\": %.4f, \"fp32_update_s\": %.4f, "
         "\"reference_update_s\": %.4f, \"speedup\": %.2f, \"speedup_over_onednn_fp32\": %.2f, "
         "\"samples_per_s\": %.0f, \"env_steps_per_s\": %.1f, \"update_gflop\": %.1f, "
         "\"achieved_gflops\": %.1f, \"peak_gflops\": %.1f, \"fraction_of_peak\": %.3f, "
@@ -269,8 +277,8 @@ int main(int argc, char** argv) {
         "\"actor_inference_onednn_us\": %.1f}\n",
         cpu_model().c_str(), nn::cpu_matmul_support().isa.c_str(), fast.backend.c_str(),
         nn::precision_name(p), lcf_gradient.c_str(), c.num_envs, env_steps, c.minibatch, hidden,
-        load, loaded.seconds, one_thread.seconds, threads, n, fast.seconds, fp32.seconds,
-        ref.seconds, ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0,
+        load, loaded.seconds, one_thread.seconds, threads, c.update_threads, gemm_threads, n,
+        fast.seconds, fp32.seconds, ref.seconds, ref.seconds > 0 ? ref.seconds / fast.seconds : 0.0,
         fp32.seconds / fast.seconds, n / fast.seconds, env_steps / fast.seconds, fast.gflop,
         achieved, peak, achieved / peak, agents, infer_eigen, infer_onednn);
   } catch (const std::exception& e) {

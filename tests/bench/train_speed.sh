@@ -32,9 +32,11 @@ bash "$ROOT/deploy/train.sh" --scene intersection --algo copo --actors "$ACTORS"
   --set "precision=\"$PRECISION\"" --set "matmul=\"$MATMUL\"" "${SETS[@]}" > "$TMP/out.log" 2>&1 \
   || { tail -20 "$TMP/out.log" >&2; echo "train_speed.sh: the training run failed" >&2; exit 1; }
 matmuls="$(grep -o 'learner matmuls: .*' "$TMP/run/learner.log" | head -1 | sed 's/learner matmuls: //')"
+# The update's tasks and the products' threads, as the learner logged them.
+tasks="$(grep -o 'learner: [0-9]* update task(s), [0-9]* GEMM thread(s) each' "$TMP/run/learner.log" | head -1 | grep -o '[0-9][0-9]*' | tr '\n' ' ')"
 # The learner's threads as deploy/train.sh chooses them when not given: the cores the actors leave.
 [ "$THREADS" -gt 0 ] || THREADS=$(( $(nproc) - ACTORS )); [ "$THREADS" -ge 1 ] || THREADS=1
-python3 - "$TMP/run/progress.csv" "$matmuls" "$ACTORS" "$THREADS" <<'PY'
+python3 - "$TMP/run/progress.csv" "$matmuls" "$ACTORS" "$THREADS" "$tasks" <<'PY'
 import csv, json, re, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 if len(rows) < 3:
@@ -53,6 +55,8 @@ print(json.dumps({
     "cpu": cpu,
     "scene": "intersection", "agents": 30, "actors": int(sys.argv[3]),
     "learner_threads": int(sys.argv[4]),
+    "update_threads": int(sys.argv[5].split()[0]) if sys.argv[5].split() else 1,
+    "gemm_threads": int(sys.argv[5].split()[1]) if len(sys.argv[5].split()) > 1 else int(sys.argv[4]),
     "matmul": m.group(1) if m else matmuls, "precision": m.group(2) if m else "",
     "isa": (m.group(3) or "") if m else "", "kernel": (m.group(4) or "") if m else "",
     "iterations": len(rows), "env_steps": int(last["env_steps"]),
