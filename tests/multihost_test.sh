@@ -101,9 +101,11 @@ timeout 60 ip netns exec "$NS_B" "$BUILD/tests/copo_inject" --config "$TMP/small
   --transport udp --peers 10.231.1.2 --probe 5 > "$TMP/probe.json" 2> "$TMP/probe.log" || fail "the probe failed"
 [ "$(json_field "$TMP/probe.json" policies_received)" = 0 ] || fail "an uncredentialed participant read the secured run's policies"
 [ "$(json_field "$TMP/probe.json" fragment_readers_matched)" = 0 ] || fail "an uncredentialed participant matched the learner"
-# The control: with the actor identity, the same probe reads policies.
+# The control: with the actor identity, the same probe reads policies. Its window is longer: the
+# secured handshake across the router can take seconds on a loaded machine (it once read nothing
+# in 5 s with the CI's other test beside it).
 timeout 60 ip netns exec "$NS_B" "$BUILD/tests/copo_inject" --config "$TMP/small.pbtxt" --run-id "$RUN2" \
-  --transport udp --peers 10.231.1.2 --secure "$TMP/sec" --probe 5 > "$TMP/probe_actor.json" 2> "$TMP/probe_actor.log" \
+  --transport udp --peers 10.231.1.2 --secure "$TMP/sec" --probe 15 > "$TMP/probe_actor.json" 2> "$TMP/probe_actor.log" \
   || fail "the control probe failed"
 [ "$(json_field "$TMP/probe_actor.json" policies_received)" -gt 0 ] || fail "control: the actor identity read no policy across hosts"
 kill -TERM "$LEARNER"
