@@ -96,7 +96,7 @@ def nearest_other(env, v):
 
 
 def run_episode(env, scene, policy, seed, deterministic=False, events=None, run="", lane_lines="metadrive",
-                trace=None, trace_steps=0, trace_adapted=False):
+                trace=None, trace_steps=0, trace_adapted=False, trace_digits=6):
     """trace: a file to record the first trace_steps steps in as a trace (every row's observation
     and the applied actions, for copo_replay --trace); trace_adapted: the observations as the
     policy reads them (obs_adapter.adapt) instead of MetaDrive's own."""
@@ -140,7 +140,7 @@ def run_episode(env, scene, policy, seed, deterministic=False, events=None, run=
 
     if trace is not None:
         from trace_writer import TraceWriter
-        writer = TraceWriter(trace, env.env, len(next(iter(o.values()))))
+        writer = TraceWriter(trace, env.env, len(next(iter(o.values()))), digits=trace_digits)
         writer.rows(0, as_read(o, {}))
     done = {}
     ended = {}
@@ -273,7 +273,7 @@ def evaluate(args):
                 if args.trace_out and e == todo[0]:
                     trace = open(args.trace_out.replace("{run}", run), "w", newline="")
                 res = run_episode(env, scene, policy, ep_seed, args.deterministic, events, run, args.lane_lines,
-                                  trace, args.trace_steps, args.trace_obs == "adapted")
+                                  trace, args.trace_steps, args.trace_obs == "adapted", args.trace_digits)
                 if trace is not None:
                     trace.close()
                 row = dict(scene=scene, run=run, algo=algo, seed=seed, episode=e, episode_seed=ep_seed, mode=mode, **res)
@@ -360,6 +360,8 @@ def main():
                     help="record each run's first episode as a trace here ({run} is replaced), in the shared "
                          "format with every row's observation, for copo_replay --trace")
     ap.add_argument("--trace-steps", type=int, default=300, help="steps of the episode --trace-out records")
+    ap.add_argument("--trace-digits", type=int, default=6,
+                    help="significant digits of the trace's observation values (6: under 2 MB for 240 steps)")
     ap.add_argument("--trace-obs", choices=["metadrive", "adapted"], default="metadrive",
                     help="the trace's observations: MetaDrive's (compare with copo_replay, MetaDrive's "
                          "conventions) or as our policy read them (copo_replay --set metadrive_ego_obs=false "

@@ -13,9 +13,11 @@ FLAGS = ["crash_vehicle", "crash_object", "crash_building", "out_of_road", "arri
 
 
 class TraceWriter:
-    def __init__(self, f, env, obs_len, all_obs=True):
+    def __init__(self, f, env, obs_len, all_obs=True, digits=9):
         """f: an open text file; env: the MetaDrive env; all_obs: the observation in every row
-        (else only in each agent's first row, for smaller files)."""
+        (else only in each agent's first row, for smaller files); digits: significant digits of
+        the observation values (6 keeps them far inside the harness's 1e-3 and 0.01 limits)."""
+        self._obs_format = "%%.%dg" % digits
         self._w = csv.writer(f)
         self._env = env
         self._all_obs = all_obs
@@ -38,7 +40,7 @@ class TraceWriter:
             info = infos.get(agent, {}) if infos else {}
             act = acts.get(agent, ["", ""]) if acts else ["", ""]
             o = np.asarray(obs[agent], dtype=np.float64).ravel()
-            values = ["%.9g" % x for x in o] if first or self._all_obs else [""] * len(o)
+            values = [self._obs_format % x for x in o] if first or self._all_obs else [""] * len(o)
             self._w.writerow(
                 [step, 0, self._env.episode_steps, agent, float(pos[0]), float(pos[1]),
                  float(v.heading_theta), float(v.speed), float(v.speed) / 3.6, float(v.steering),
