@@ -81,8 +81,10 @@ echo "$out" | grep -q "no DDS Security material in $TMP/sec" || fail "actors.sh 
 out=$(bash "$ROOT/deploy/discovery.sh" 2>&1) && fail "discovery.sh started without --insecure"
 echo "$out" | grep -q "cannot secure a discovery server" || fail "discovery.sh did not say why: $out"
 RUN2="mhs-$$"
+# --steps: the learner must still be broadcasting during the probes below (killed at the end);
+# the config's 100 k env steps can run out before them with a fast update.
 ip netns exec "$NS_L" bash "$ROOT/deploy/learner.sh" --config "$TMP/small.pbtxt" --run-id "$RUN2" \
-  --run-dir "$TMP/run2" --transport udp > "$TMP/learner2.log" 2>&1 &
+  --run-dir "$TMP/run2" --transport udp --steps 100000000 > "$TMP/learner2.log" 2>&1 &
 LEARNER=$!
 PIDS+=("$LEARNER")
 wait_for 60 "the learner's security material" test -s "$TMP/sec/permissions_actor.smime" || fail "learner.sh made no material"
