@@ -351,48 +351,58 @@ IterationStats CopoTrainer::update(const Batch& b) {
   return st;
 }
 
-std::vector<float> CopoTrainer::surrogate_gradient(const Mat<float>& obs, const Mat<float>& actions,
+std::vector<float> CopoTrainer::surrogate_gradient(const Mat<float>& obs, std::span<const int> cols,
+                                                   const Mat<float>& actions,
                                                    const Vec<float>& logp_base,
                                                    const Vec<float>* weights,
                                                    const Vec<float>& advantages) {
-  const int n = static_cast<int>(obs.cols());
-  backend_->gradient(
-      PolicyNet::kCurrent, obs, [&](const Mat<float>& out, int begin, Mat<float>& d) {
-        const int len = static_cast<int>(out.cols());
-        const Vec<float> w = weights ? Vec<float>(weights->segment(begin, len)) : Vec<float>();
-        ppo_policy_loss<float>(out, out, actions.middleCols(begin, len),
-                               logp_base.segment(begin, len), advantages.segment(begin, len),
-                               config_.clip, 0.0, d, weights ? &w : nullptr);
-        // The loss above is the mean over this chunk; the gradient is of the mean over all n.
-        if (len != n) d *= static_cast<float>(len) / static_cast<float>(n);
-      });
+  const int n = cols.empty() ? static_cast<int>(obs.cols()) : static_cast<int>(cols.size());
+  const OutputGradient loss = [&](const Mat<float>& out, int begin, Mat<float>& d) {
+    const int len = static_cast<int>(out.cols());
+    const Vec<float> w = weights ? Vec<float>(weights->segment(begin, len)) : Vec<float>();
+    ppo_policy_loss<float>(out, out, actions.middleCols(begin, len), logp_base.segment(begin, len),
+                           advantages.segment(begin, len), config_.clip, 0.0, d,
+                           weights ? &w : nullptr);
+    // The loss above is the mean over this chunk; the gradient is of the mean over all n.
+    if (len != n) d *= static_cast<float>(len) / static_cast<float>(n);
+  };
+  if (cols.empty())
+    backend_->gradient(PolicyNet::kCurrent, obs, loss);
+  else
+    backend_->retained_gradient(PolicyNet::kCurrent, cols.data(), n, loss);
   std::vector<float> g(policy_.grads().begin(), policy_.grads().end());
   for (float& x : g) x = -x;  // the loss is the negative surrogate
   return g;
 }
 
 std::vector<float> CopoTrainer::old_log_prob_gradient(const Mat<float>& obs,
+                                                      std::span<const int> cols,
                                                       const Mat<float>& actions,
                                                       const Vec<float>* weights) {
-  const int n = static_cast<int>(obs.cols());
+  const int n = cols.empty() ? static_cast<int>(obs.cols()) : static_cast<int>(cols.size());
   const Vec<float> none;
-  backend_->gradient(PolicyNet::kOld, obs, [&](const Mat<float>& out, int begin, Mat<float>& d) {
+  const OutputGradient loss = [&](const Mat<float>& out, int begin, Mat<float>& d) {
     log_prob_output_gradient<float>(out, actions, weights ? *weights : none, begin, n, d);
-  });
+  };
+  if (cols.empty())
+    backend_->gradient(PolicyNet::kOld, obs, loss);
+  else
+    backend_->retained_gradient(PolicyNet::kOld, cols.data(), n, loss);
   return {old_policy_.grads().begin(), old_policy_.grads().end()};
 }
 
-double CopoTrainer::lcf_step_size(const Mat<float>& obs, const Mat<float>& actions,
-                                  const Vec<float>& logp_base, const Vec<float>* weights,
-                                  const Vec<float>& adv_g_std) {
+double CopoTrainer::lcf_step_size(const Mat<float>& obs, std::span<const int> cols,
+                                  const Mat<float>& actions, const Vec<float>& logp_base,
+                                  const Vec<float>* weights, const Vec<float>& adv_g_std) {
   if (!worker_)
-    return dot(surrogate_gradient(obs, actions, logp_base, weights, adv_g_std),
-               old_log_prob_gradient(obs, actions, nullptr));
+    return dot(surrogate_gradient(obs, cols, actions, logp_base, weights, adv_g_std),
+               old_log_prob_gradient(obs, cols, actions, nullptr));
   // The two gradients are of different nets (the policy now, the policy at the update's start).
   std::vector<float> g2;
   JoinOnThrow join{worker_.get()};
-  worker_->run([&] { g2 = old_log_prob_gradient(obs, actions, nullptr); });
-  const std::vector<float> g1 = surrogate_gradient(obs, actions, logp_base, weights, adv_g_std);
+  worker_->run([&] { g2 = old_log_prob_gradient(obs, cols, actions, nullptr); });
+  const std::vector<float> g1 =
+      surrogate_gradient(obs, cols, actions, logp_base, weights, adv_g_std);
   join.join();
   return dot(g1, g2);
 }
@@ -408,7 +418,18 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
   // per_minibatch (the authors' code): g1, g2 and s from each LCF minibatch, the same samples as
   // its d mean(A_hat) / d(p, q); logged: the mean of the minibatches' s.
   const bool per_minibatch = config_.lcf_gradient == "per_minibatch";
-  double s = per_minibatch ? 0.0 : lcf_step_size(b.obs, b.actions, logp_base, weights, adv_g_std);
+  double s =
+      per_minibatch ? 0.0 : lcf_step_size(b.obs, {}, b.actions, logp_base, weights, adv_g_std);
+  if (per_minibatch) {
+    // Neither policy net changes during the LCF epochs: the backend keeps what their gradients
+    // over the batch's samples need once (oneDNN: every layer's activations, the two nets side
+    // by side), so that each minibatch's g1 and g2 repeat no forward pass.
+    JoinOnThrow join{worker_.get()};
+    if (worker_) worker_->run([&] { backend_->retain(PolicyNet::kOld, b.obs); });
+    backend_->retain(PolicyNet::kCurrent, b.obs);
+    if (!worker_) backend_->retain(PolicyNet::kOld, b.obs);
+    join.join();
+  }
   double s_sum = 0.0;
   int minibatches = 0;
   // Ascend s * d mean(A_hat) / d(p, q) with Adam: minimise -s * mean(A_hat).
@@ -422,11 +443,10 @@ double CopoTrainer::update_lcf(const Batch& b, const Vec<float>& logp_base,
       const size_t end = std::min(idx.size(), begin + static_cast<size_t>(config_.minibatch));
       mb.assign(idx.begin() + begin, idx.begin() + end);
       if (per_minibatch) {
-        const Mat<float> obs = gather_cols(b.obs, idx, begin, end);
         const Mat<float> act = gather_cols(b.actions, idx, begin, end);
         const Vec<float> w = weights ? gather(*weights, idx, begin, end) : Vec<float>();
-        s = lcf_step_size(obs, act, gather(logp_base, idx, begin, end), weights ? &w : nullptr,
-                          gather(adv_g_std, idx, begin, end));
+        s = lcf_step_size(b.obs, mb, act, gather(logp_base, idx, begin, end),
+                          weights ? &w : nullptr, gather(adv_g_std, idx, begin, end));
         s_sum += s;
         ++minibatches;
       }
@@ -449,7 +469,8 @@ double CopoTrainer::update_lcf_per_sample(const Batch& b, const Vec<float>& logp
                                           const Vec<float>& adv_n, const Vec<float>& adv_g_std,
                                           double s_d) {
   const int n = b.size();
-  const std::vector<float> g1 = surrogate_gradient(b.obs, b.actions, logp_base, weights, adv_g_std);
+  const std::vector<float> g1 =
+      surrogate_gradient(b.obs, {}, b.actions, logp_base, weights, adv_g_std);
   // Each sample's dA_hat/dmu and dA_hat/dsigma at the LCF its agent actually drew, u = mu + sigma
   // eps (the policy was updated with that u's angle).
   const double mu = lcf_.mean(), sigma = lcf_.stddev(), half_pi = 0.5 * kPi;
@@ -474,8 +495,8 @@ double CopoTrainer::update_lcf_per_sample(const Batch& b, const Vec<float>& logp
     const Mat<float> act = gather_cols(b.actions, idx, begin, end);
     const Vec<float> w_mu = gather(d_mu, idx, begin, end),
                      w_sigma = gather(d_sigma, idx, begin, end);
-    const double g_mu = dot(g1, old_log_prob_gradient(obs, act, &w_mu));
-    const double g_sigma = dot(g1, old_log_prob_gradient(obs, act, &w_sigma));
+    const double g_mu = dot(g1, old_log_prob_gradient(obs, {}, act, &w_mu));
+    const double g_sigma = dot(g1, old_log_prob_gradient(obs, {}, act, &w_sigma));
     grads.emplace_back(g_mu * lcf_.dmean_dp(), g_sigma * lcf_.dstd_dq());
     mean_d_mu += g_mu;
   }

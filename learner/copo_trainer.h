@@ -5,6 +5,7 @@
 // elsewhere (train_on) and builds no scene: the network sizes come from the config
 // (network_inputs). learner/local_trainer.h adds a sampler for single-process training.
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "actor/rollout.h"
@@ -113,16 +114,19 @@ class CopoTrainer {
   double update_lcf_per_sample(const Batch& b, const Vec<float>& logp_base,
                                const Vec<float>* weights, const Vec<float>& adv_i,
                                const Vec<float>& adv_n, const Vec<float>& adv_g_std, double s_d);
-  // g1: the gradient of the mean clipped surrogate at the current policy over (obs, actions).
-  std::vector<float> surrogate_gradient(const Mat<float>& obs, const Mat<float>& actions,
-                                        const Vec<float>& logp_base, const Vec<float>* weights,
-                                        const Vec<float>& advantages);
-  // The gradient of mean_j w_j log pi_old(a_j | o_j) (w_j = 1 without weights).
-  std::vector<float> old_log_prob_gradient(const Mat<float>& obs, const Mat<float>& actions,
-                                           const Vec<float>* weights);
-  // s = g1 . grad log pi_old over (obs, actions): the two gradients side by side on the worker
-  // and this thread when there is one.
-  double lcf_step_size(const Mat<float>& obs, const Mat<float>& actions,
+  // g1: the gradient of the mean clipped surrogate at the current policy over (obs, actions), or
+  // over columns `cols` of the batch the backend retained (then actions, logp_base, weights and
+  // advantages are those columns').
+  std::vector<float> surrogate_gradient(const Mat<float>& obs, std::span<const int> cols,
+                                        const Mat<float>& actions, const Vec<float>& logp_base,
+                                        const Vec<float>* weights, const Vec<float>& advantages);
+  // The gradient of mean_j w_j log pi_old(a_j | o_j) (w_j = 1 without weights), over obs or
+  // retained columns as above.
+  std::vector<float> old_log_prob_gradient(const Mat<float>& obs, std::span<const int> cols,
+                                           const Mat<float>& actions, const Vec<float>* weights);
+  // s = g1 . grad log pi_old over (obs, actions) or retained columns: the two gradients side by
+  // side on the worker and this thread when there is one.
+  double lcf_step_size(const Mat<float>& obs, std::span<const int> cols, const Mat<float>& actions,
                        const Vec<float>& logp_base, const Vec<float>* weights,
                        const Vec<float>& adv_g_std);
 

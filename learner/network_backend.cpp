@@ -17,6 +17,18 @@ void NetworkBackend::load_values(int, int) {
   throw std::logic_error(describe() + " computes the value nets only as one set");
 }
 
+void NetworkBackend::retain(PolicyNet net, const Mat<float>& x) {
+  retained_x_[net == PolicyNet::kOld] = x;
+}
+void NetworkBackend::retained_gradient(PolicyNet net, const int* cols, int count,
+                                       const OutputGradient& loss) {
+  const Mat<float>& x = retained_x_[net == PolicyNet::kOld];
+  Mat<float>& g = gathered_x_[net == PolicyNet::kOld];
+  g.resize(x.rows(), count);
+  for (int j = 0; j < count; ++j) g.col(j) = x.col(cols[j]);
+  gradient(net, g, loss);
+}
+
 namespace {
 
 // The Eigen reference: whole batches through Mlp, as the learner always ran.
@@ -122,6 +134,33 @@ class DnnlBackend : public NetworkBackend {
     }
   }
 
+  void retain(PolicyNet net, const Mat<float>& x) override {
+    nn::DnnlMlp& m = pick(net);
+    nn::DnnlMlp::Activations& store = retained_[net == PolicyNet::kOld];
+    const int n = static_cast<int>(x.cols());
+    for (int begin = 0; begin < n; begin += chunk_) {
+      const int len = std::min(chunk_, n - begin);
+      m.forward(x.data() + size_t(begin) * x.rows(), len);
+      m.save_activations(store, begin, n);
+    }
+  }
+
+  void retained_gradient(PolicyNet net, const int* cols, int count,
+                         const OutputGradient& loss) override {
+    nn::DnnlMlp& m = pick(net);
+    nn::Mlp<float>& target = net == PolicyNet::kOld ? *old_ : *policy_;
+    Mat<float>& out = out_[net == PolicyNet::kOld];
+    Mat<float>& d_out = d_out_[net == PolicyNet::kOld];
+    const int outs = policy_->output_size();
+    for (int begin = 0; begin < count; begin += chunk_) {
+      const int len = std::min(chunk_, count - begin);
+      const float* y = m.use_activations(retained_[net == PolicyNet::kOld], cols + begin, len);
+      out = Eigen::Map<const Mat<float>>(y, outs, len);
+      loss(out, begin, d_out);
+      m.backward(d_out.data(), target.grads(), begin > 0);
+    }
+  }
+
   void values_forward(const Mat<float>& x, int count, Vec<float>* out) override {
     const int n = static_cast<int>(x.cols());
     for (int s = 0; s < count; ++s) out[s].resize(n);
@@ -213,6 +252,7 @@ class DnnlBackend : public NetworkBackend {
   nn::DnnlMlp fast_policy_, fast_old_;
   nn::FusedValueNets fast_values_;
   Mat<float> out_[2], d_out_[2];  // per policy net: kCurrent, kOld
+  nn::DnnlMlp::Activations retained_[2];
   ValueScratch whole_scratch_;
   std::mutex parts_mutex_;
   std::map<std::pair<int, int>, std::unique_ptr<Part>> parts_;

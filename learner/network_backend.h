@@ -50,6 +50,18 @@ class NetworkBackend {
   virtual void values_gradient(const Mat<float>& x, int first, int count,
                                const ValueGradient& loss);
   virtual void load_values(int first, int count);
+
+  // Gradients over subsets of one batch (the LCF step's minibatches, while the policy nets do not
+  // change): retain(net, x) keeps what they need, and retained_gradient(net, cols, count, loss) is
+  // then gradient() over columns cols[0..count) of x (loss's begin is 0). The reference gathers
+  // the columns and runs gradient(); oneDNN keeps every layer's activations, so that no forward
+  // pass is repeated. Valid until the next retain() of the net or a load() of it.
+  virtual void retain(PolicyNet net, const Mat<float>& x);
+  virtual void retained_gradient(PolicyNet net, const int* cols, int count,
+                                 const OutputGradient& loss);
+
+ private:
+  Mat<float> retained_x_[2], gathered_x_[2];  // the reference's retain(): per policy net
 };
 
 // config.matmul "eigen": the reference; "onednn": precision from config.precision.

@@ -1,5 +1,7 @@
 // The update on oneDNN against the Eigen reference, the bf16 ratio at the start of an update,
 // and the precision / matmul settings.
+#include "learner/network_backend.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -119,6 +121,53 @@ TEST(NetworkBackend, FarOffBehaviourLogProbabilitiesKeepTheNetworksFinite) {
   EXPECT_TRUE(nn::all_finite(ok, 3));
   EXPECT_FALSE(nn::all_finite(bad, 3));
   EXPECT_FALSE(nn::all_finite(inf, 2));
+}
+
+// The LCF step's gradients over minibatches of a retained batch are the gradients over those
+// columns, on every backend and precision: oneDNN's kept activations are those of a forward over
+// the same samples (its products do not depend on which pass computes a sample).
+TEST(NetworkBackend, RetainedGradientsAreTheGradientsOverTheColumns) {
+  for (const auto& [matmul, precision] : std::vector<std::pair<std::string, std::string>>{
+           {"eigen", "fp32"}, {"onednn", "fp32"}, {"onednn", "bf16"}}) {
+    if (precision == "bf16" && !avx512()) continue;
+    SCOPED_TRACE(matmul + " " + precision);
+    TrainConfig c = small_config(matmul, precision);
+    c.minibatch = 64;
+    Rng init(3);
+    nn::Mlp<float> policy({12, 32, 32, 4}), old({12, 32, 32, 4});
+    policy.init_normc(init, 1.0, 0.5);
+    old.init_normc(init, 1.0, 0.5);
+    std::vector<nn::Mlp<float>> values;
+    values.emplace_back(std::vector<int>{12, 32, 32, 1});
+    values.back().init_normc(init, 1.0, 0.01);
+    const auto backend = make_network_backend(c, &policy, &old, &values);
+    Mat<float> x(12, 200);
+    for (int j = 0; j < x.size(); ++j) x.data()[j] = static_cast<float>(init.normal());
+    std::vector<int> cols(100);
+    for (int j = 0; j < 100; ++j) cols[j] = (j * 37 + 11) % 200;  // a shuffled subset
+    Mat<float> sub(12, 100);
+    for (int j = 0; j < 100; ++j) sub.col(j) = x.col(cols[j]);
+    // A loss whose gradient depends on the outputs and on the sample's position in the subset.
+    const OutputGradient loss = [](const Mat<float>& out, int begin, Mat<float>& d) {
+      d = out;
+      for (int j = 0; j < d.cols(); ++j) d.col(j) *= 0.01f * float(begin + j + 1);
+    };
+    for (PolicyNet net : {PolicyNet::kCurrent, PolicyNet::kOld}) {
+      nn::Mlp<float>& m = net == PolicyNet::kOld ? old : policy;
+      backend->gradient(net, sub, loss);
+      const std::vector<float> direct(m.grads().begin(), m.grads().end());
+      backend->retain(net, x);
+      backend->retained_gradient(net, cols.data(), 100, loss);
+      const std::vector<float> kept(m.grads().begin(), m.grads().end());
+      double diff = 0, norm = 0;
+      for (size_t i = 0; i < direct.size(); ++i) {
+        diff = std::max(diff, std::abs(double(direct[i]) - kept[i]));
+        norm = std::max(norm, std::abs(double(direct[i])));
+      }
+      EXPECT_GT(norm, 0.0);
+      EXPECT_LE(diff, 1e-6 * norm);
+    }
+  }
 }
 
 TEST(NetworkBackend, SettingsAreCheckedByName) {

@@ -123,6 +123,68 @@ void DnnlMlp::backward(const float* dy, std::span<float> grads, bool accumulate)
   }
 }
 
+namespace {
+
+// Rows [0, rows) of `src` (width values each) to rows [offset, offset + rows) of `dst`, which
+// holds `total` rows.
+template <typename T>
+void copy_rows_to(const std::vector<T>& src, size_t width, int rows, std::vector<T>& dst,
+                  int offset, int total) {
+  dst.resize(width * size_t(total));
+  std::copy(src.begin(), src.begin() + width * size_t(rows), dst.begin() + width * size_t(offset));
+}
+
+// Rows cols[0..count) of `src` (width values each) to rows [0, count) of `dst`.
+template <typename T>
+void gather_rows(const std::vector<T>& src, size_t width, const int* cols, int count,
+                 std::vector<T>& dst) {
+  fit(dst, width * size_t(count));
+  for (int j = 0; j < count; ++j)
+    std::copy(src.begin() + width * size_t(cols[j]), src.begin() + width * size_t(cols[j] + 1),
+              dst.begin() + width * size_t(j));
+}
+
+}  // namespace
+
+void DnnlMlp::save_activations(Activations& store, int offset, int total) const {
+  if (batch_ == 0) throw std::logic_error("DnnlMlp::save_activations before forward");
+  if (offset < 0 || offset + batch_ > total)
+    throw std::invalid_argument("DnnlMlp::save_activations: samples out of the store");
+  const bool bf16 = precision_ == Precision::kBf16;
+  store.batch = total;
+  store.out.resize(layers_.size());
+  for (size_t k = 0; k < layers_.size(); ++k)
+    copy_rows_to(out_[k], layers_[k].out, batch_, store.out[k], offset, total);
+  if (bf16) {
+    store.in16.resize(layers_.size());
+    for (size_t k = 0; k < layers_.size(); ++k)
+      copy_rows_to(in16_[k], layers_[k].in, batch_, store.in16[k], offset, total);
+  } else {
+    store.in32.resize(1);
+    copy_rows_to(in32_[0], layers_[0].in, batch_, store.in32[0], offset, total);
+  }
+}
+
+const float* DnnlMlp::use_activations(const Activations& store, const int* cols, int count) {
+  if (count <= 0) throw std::invalid_argument("DnnlMlp::use_activations: no samples");
+  for (int j = 0; j < count; ++j)
+    if (cols[j] < 0 || cols[j] >= store.batch)
+      throw std::out_of_range("DnnlMlp::use_activations: sample " + std::to_string(cols[j]) +
+                              " of " + std::to_string(store.batch));
+  const bool bf16 = precision_ == Precision::kBf16;
+  if (store.out.size() != layers_.size() || (bf16 ? store.in16.size() : store.in32.size()) == 0)
+    throw std::logic_error("DnnlMlp::use_activations: the store is not of this network");
+  batch_ = count;
+  for (size_t k = 0; k < layers_.size(); ++k)
+    gather_rows(store.out[k], layers_[k].out, cols, count, out_[k]);
+  if (bf16)
+    for (size_t k = 0; k < layers_.size(); ++k)
+      gather_rows(store.in16[k], layers_[k].in, cols, count, in16_[k]);
+  else
+    gather_rows(store.in32[0], layers_[0].in, cols, count, in32_[0]);
+  return out_.back().data();
+}
+
 FusedValueNets::FusedValueNets(const std::vector<const Mlp<float>*>& nets, Precision precision)
     : precision_(precision) {
   if (nets.empty()) throw std::invalid_argument("FusedValueNets: no networks");

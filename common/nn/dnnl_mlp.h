@@ -32,6 +32,20 @@ class DnnlMlp {
   // Mlp's layout), or added to it when accumulate is set.
   void backward(const float* dy, std::span<float> grads, bool accumulate = false);
 
+  // A whole batch's activations (every matmul's input as it takes it, every layer's output), kept
+  // so that backward() can run later on any subset of its samples without another forward pass.
+  struct Activations {
+    int batch = 0;
+    std::vector<std::vector<float>> out, in32;
+    std::vector<std::vector<uint16_t>> in16;
+  };
+  // Copies the last forward()'s activations to samples [offset, offset + its batch) of `store`,
+  // which holds `total` samples.
+  void save_activations(Activations& store, int offset, int total) const;
+  // Makes samples cols[0..count) of `store` the last forward, as if forward() had run on them;
+  // returns their outputs (output_size x count).
+  const float* use_activations(const Activations& store, const int* cols, int count);
+
  private:
   struct Layer {
     int in, out;
