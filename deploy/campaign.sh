@@ -49,10 +49,11 @@ STEPS=1000000 SNAPSHOT=16000  # the authors' checkpoint interval: 10 iterations 
 # The last two lines take the claim on the two proven scenes to 8 seeds against 8: the 40 m
 # CoPO's seeds 4-7, seed by seed on both scenes, then the Roundabout's authors-code IPO control.
 # A line's scenes may be a comma list too (seed by seed, its scenes side by side).
-# The network2 line re-runs IPO and CoPO on the three scenes whose road networks changed to
-# MetaDrive's (road_network_version 2; the Tollgate with MetaDrive's rules as well), 2 seeds each:
-# train it from a build of that version (campaign_lanes.sh start --refreeze once the runs above
-# are collected, so that each claim's runs share one build).
+# The network3 line re-runs IPO and CoPO on the three scenes whose road networks changed to
+# MetaDrive's (road_network_version 3; the Tollgate with MetaDrive's rules as well), 2 seeds each,
+# from a build of that version (campaign_lanes.sh start --refreeze). Its first two runs, on
+# version 2 (the Bottleneck's yellow line not ending an agent, the westward exits 10 m long), are
+# kept as docs/results/campaign/bottleneck_*_network2_s0.
 PLAN="
 intersection copo,ipo 5 6 7
 intersection copo_authors_code 0 1 2 3
@@ -71,7 +72,7 @@ roundabout copo_radius40 0 1 2 3
 intersection copo,ipo 0 1 2 3 4
 intersection,roundabout copo_radius40 4 5 6 7
 roundabout ipo_authors_code 0 1 2 3
-bottleneck,tollgate,roundabout copo_network2,ipo_network2 0 1
+bottleneck,tollgate,roundabout copo_network3,ipo_network3 0 1
 "
 
 # The runs in plan order, one "scene algo seed" per line.

@@ -70,6 +70,8 @@ Scene::Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traff
   out_of_road_ = line_bodies
                      ? spec_.metadrive_out_of_road
                      : SceneSpec::OutOfRoad{true, spec_.white_line_out_of_road, true, false};
+  if (line_bodies && config_.road_network_version < out_of_road_.yellow_line_from_version)
+    out_of_road_.yellow_line = false;
   if (out_of_road_.sidewalk) sidewalks_ = std::make_unique<Sidewalks>(*network_);
   if (spec_.observation.side_rays > 0)
     side_detector_ = std::make_unique<LineDetector>(*network_, true, line_bodies);

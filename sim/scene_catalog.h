@@ -43,11 +43,13 @@ struct SceneSpec {
   ObservationLayout observation;
   int observation_size = 0;  // the documented size at 72 lidar rays; checked at registration
   bool white_line_out_of_road = true;  // touching a continuous white line ends the agent
-  // What ends an agent as out of road on road network version 2: MetaDrive 0.2.5's rule for
+  // What ends an agent as out of road from road network version 2: MetaDrive 0.2.5's rule for
   // this scene (its environment's _is_out_of_road). Version 1: the yellow line, the white line
   // as white_line_out_of_road says, and leaving every lane.
   struct OutOfRoad {
     bool yellow_line = true, white_line = true, off_lanes = true, sidewalk = true;
+    // The yellow line ends an agent from this version (the Bottleneck's version 2 missed it).
+    int yellow_line_from_version = 2;
   } metadrive_out_of_road;
   double speed_reward_weight = 0.1;      // default of reward.speed_weight
   bool allow_reverse = false;            // Parking Lot: negative throttle drives backwards

@@ -10,7 +10,10 @@ namespace copo::sim {
 //      Roundabout's entry and exit arcs lined like its arms.
 //   2: MetaDrive 0.2.5's: merges and splits as separate curving lanes with no lines between
 //      them, and the Roundabout's entry and exit arcs without lines but the kerb.
-inline constexpr int kLatestRoadNetwork = 2;
+//   3: as 2, and the Bottleneck's and the Tollgate's westward exit is MetaDrive's destination
+//      road, which ends 10 m before the map's edge (its first block's 10 m lead-in road follows
+//      it); the Bottleneck's yellow line ends an agent (its cross_yellow_line_done).
+inline constexpr int kLatestRoadNetwork = 3;
 
 struct RewardConfig {
   double progress_weight = 1.0;  // per metre of progress along the reference lane

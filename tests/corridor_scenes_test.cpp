@@ -168,6 +168,56 @@ TEST(Bottleneck, SteeringOutOfTheNeckIsOutOfRoad) {
   }
 }
 
+// MetaDrive's Bottleneck ends an agent on its yellow centre line (cross_yellow_line_done); road
+// network version 2, kept for the checkpoints trained on it, let it drive on.
+TEST(Bottleneck, TouchingTheYellowLineIsOutOfRoad) {
+  int ended[2] = {-1, -1};
+  Termination how[2] = {Termination::kNone, Termination::kNone};
+  for (bool allowed : {false, true}) {
+    SceneConfig config = lone_config("bottleneck");
+    if (allowed) config.road_network_version = 2;
+    Scene scene(config);
+    const int entry = test::find_road(scene.network(), "west_entry");
+    const Lane& lane = scene.network().road(entry).lanes[0];
+    ASSERT_EQ(config.road_network_version, allowed ? 2 : kLatestRoadNetwork);
+    ASSERT_TRUE(lane.left_line == LineType::kContinuousYellow ||
+                lane.right_line == LineType::kContinuousYellow);
+    const float toward = lane.left_line == LineType::kContinuousYellow ? 1.0f : -1.0f;
+    ManualSpawn spawn{entry, 0, 15.0, 0.0, 0.0, 5.0, -1};
+    scene.reset(1, {&spawn, 1});
+    for (int t = 0; t < 40 && ended[allowed] < 0; ++t) {
+      // Toward the line for a second, then straight: the car crosses it at a shallow angle.
+      std::vector<AgentAction> acts = {{0, {t < 10 ? 0.4f * toward : 0.0f, 0.2f}}};
+      const StepResult& r = scene.step(acts);
+      if (const AgentStep* a = find_step(r, 0); a && a->done) {
+        ended[allowed] = r.episode_step;
+        how[allowed] = a->info.termination;
+      }
+    }
+  }
+  ASSERT_GT(ended[0], 0) << "the agent never reached the yellow line";
+  EXPECT_EQ(how[0], Termination::kOutOfRoad);
+  EXPECT_TRUE(ended[1] < 0 || ended[1] > ended[0]);
+}
+
+// From version 3 the westward exits of the Bottleneck and the Tollgate are MetaDrive's
+// destination roads: they end 10 m before the map's edge, where its lead-in road goes on.
+TEST(CorridorScenes, WestwardDestinationEndsTenMetresBeforeTheEdge) {
+  for (const char* name : {"bottleneck", "tollgate"}) {
+    SCOPED_TRACE(name);
+    for (int version : {2, 3}) {
+      const auto net = scene_spec(name, version).network;
+      const Road& exit = net->road(test::find_road(*net, "west_exit"));
+      ASSERT_TRUE(exit.destination);
+      const Vec2 end = exit.lanes[0].position(exit.lanes[0].length());
+      EXPECT_NEAR(end.x, version >= 3 ? 10.0 : 0.0, 1e-9);
+      bool has_tail = false;
+      for (int r = 0; r < net->num_roads(); ++r) has_tail |= net->road(r).name == "west_exit_tail";
+      EXPECT_EQ(has_tail, version >= 3);
+    }
+  }
+}
+
 TEST(Bottleneck, FollowerMergesThroughTheNeck) {
   Scene scene(lone_config("bottleneck"));
   const int entry = test::find_road(scene.network(), "west_entry");

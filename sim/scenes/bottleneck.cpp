@@ -30,11 +30,15 @@ static std::shared_ptr<const RoadNetwork> build_bottleneck(int version) {
       c.section("neck", x(80), x(100), one, one, Y, B, W);
       c.section("widen", x(100), x(120), merged, four, Y, B, W);
     }
-    const int exit = c.section("exit", x(120), x(180), four, four, Y, B, W);
+    // Westward, from version 3: MetaDrive's destination road ends at x = 10, and the other
+    // direction of its 10 m lead-in road follows it.
+    const bool tail = dir < 0 && version >= 3;
+    const int exit = c.section("exit", x(120), x(tail ? 170 : 180), four, four, Y, B, W);
+    if (tail) c.section("exit_tail", x(170), x(180), four, four, Y, B, W);
     net->mutable_road(entry).spawn = true;
     // MetaDrive's 10 m lead-in road at the origin (spawn_from, line_split).
     if (dir > 0) net->mutable_road(entry).spawn_from = net->mutable_road(entry).line_split = 10.0;
-    if (dir < 0) net->mutable_road(exit).line_split = 50.0;
+    if (dir < 0 && !tail) net->mutable_road(exit).line_split = 50.0;
     net->mutable_road(exit).destination = true;
   }
   if (version >= 2) net->mark_road_edges_side();
@@ -55,7 +59,9 @@ SceneSpec bottleneck_spec() {
   spec.observation.lane_line_range = 20.0;
   spec.observation_size = 96;
   spec.build_network = build_bottleneck;
-  spec.metadrive_out_of_road.yellow_line = false;  // MultiAgentBottleneckEnv._is_out_of_road
+  // MultiAgentBottleneckEnv._is_out_of_road: white lines, off the lanes, the sidewalk, and the
+  // yellow line (its cross_yellow_line_done is true by default); version 2 missed the last.
+  spec.metadrive_out_of_road.yellow_line_from_version = 3;
   return spec;
 }
 

@@ -66,10 +66,14 @@ std::shared_ptr<const RoadNetwork> build_tollgate(int version) {
     } else {
       c.section("narrow", 105, 70, eight, fanned, Y, B, W);
     }
-    const int exit = c.section("exit", 70, 0, three, three, Y, B, W);
+    // From version 3, MetaDrive's destination road ends at x = 10, and the other direction of
+    // its 10 m lead-in road follows it.
+    const bool tail = version >= 3;
+    const int exit = c.section("exit", 70, tail ? 10 : 0, three, three, Y, B, W);
+    if (tail) c.section("exit_tail", 10, 0, three, three, Y, B, W);
     net->mutable_road(entry).spawn = true;
     net->mutable_road(exit).destination = true;
-    net->mutable_road(exit).line_split = 60.0;  // the lead-in road's other direction
+    if (!tail) net->mutable_road(exit).line_split = 60.0;  // the lead-in road's other direction
     net->mutable_road(block).zone = kTollBlock;
   }
   if (md) net->mark_road_edges_side();

@@ -54,8 +54,12 @@ EVENT_FIELDS = ["run", "episode", "env_step", "agent", "reason", "x", "y", "head
 
 
 def parse_run(run):
-    scene, algo, seed = run.rsplit("_", 2)
-    return scene, algo, int(seed[1:])
+    """"bottleneck_copo_network3_s0" -> ("bottleneck", "copo_network3", 0)."""
+    rest, seed = run.rsplit("_", 1)
+    scene = next((s for s in sorted(obs_adapter.OBS_DIM, key=len, reverse=True) if rest.startswith(s + "_")), None)
+    if scene is None or not seed.startswith("s") or not seed[1:].isdigit():
+        raise SystemExit(f"{run}: not a campaign run name (SCENE_ALGO_sSEED)")
+    return scene, rest[len(scene) + 1:], int(seed[1:])
 
 
 def classify(info):
@@ -105,6 +109,7 @@ def run_episode(env, scene, policy, seed, deterministic=False, events=None, run=
     mean_u = lcf.mean_deg / 90.0 if lcf is not None else None
     std_u = lcf.std_deg / 90.0 if lcf is not None else None
     toll = obs_adapter.TollCounter() if scene == "tollgate" else None
+    conv = obs_adapter.conventions(policy.config_text)  # the policy's own observation conventions
     t0 = time.time()
     o = env.reset(seed)
     rays = None
@@ -135,7 +140,7 @@ def run_episode(env, scene, policy, seed, deterministic=False, events=None, run=
                 st["lane_line"] = rays.scan(v)
             if toll is not None:  # the Tollgate's flags as of the last count (not advanced here)
                 st["toll_inside"], st["toll_steps"] = False, toll.steps.get(k, 0)
-            out[k] = obs_adapter.adapt(scene, obs[k], st)
+            out[k] = obs_adapter.adapt(scene, obs[k], st, conv)
         return out
 
     if trace is not None:
@@ -158,7 +163,7 @@ def run_episode(env, scene, policy, seed, deterministic=False, events=None, run=
                     st["lane_line"] = rays.scan(v)
                 if toll is not None:
                     st["toll_inside"], st["toll_steps"] = toll.update(k, v)
-                X[n] = obs_adapter.adapt(scene, o[k], st)
+                X[n] = obs_adapter.adapt(scene, o[k], st, conv)
             A = policy.act(X, lcf=np.array([u[k] for k in live]) if lcf else None,
                            deterministic=deterministic, seed=(seed + 1000003) * 100003 + steps)
             for n, k in enumerate(live):

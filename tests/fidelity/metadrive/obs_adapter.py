@@ -117,24 +117,46 @@ def vehicle_state(vehicle, steer_sign=STEER_SIGN, toll_steps=0):
             "toll_steps": int(toll_steps)}
 
 
-def adapt(scene, md_obs, state):
-    """MetaDrive's observation of one agent -> ours (float32, OBS_DIM[scene] values)."""
+# The observation conventions a policy trained with (its scene config's fields; sim/scene_config.h).
+# Runs before the scenes followed MetaDrive's detectors (road_network_version 1) saved
+# detectors_start_ahead true; the entries above describe those. A policy trained on MetaDrive's
+# detector convention reads the two detectors unrotated.
+LEGACY_CONVENTIONS = dict(detectors_start_ahead=True, metadrive_ego_obs=False, metadrive_steering_obs=False)
+
+
+def conventions(config_text):
+    """The observation conventions in a policy's saved config (copo_sdp Policy.config_text)."""
+    conv = dict(LEGACY_CONVENTIONS)
+    for line in config_text.splitlines():
+        key, _, value = line.strip().partition(":")
+        if key in conv:
+            conv[key] = value.strip() == "true"
+    return conv
+
+
+def adapt(scene, md_obs, state, conv=LEGACY_CONVENTIONS):
+    """MetaDrive's observation of one agent -> the one a policy with conventions `conv` reads
+    (float32, OBS_DIM[scene] values)."""
     o = np.array(md_obs, dtype=np.float32, copy=True)
     if o.shape != (OBS_DIM[scene],):
         raise ValueError(f"{scene}: MetaDrive observation of {o.shape}, expected {OBS_DIM[scene]}")
     b = layout(scene)
+    turn = _rotate if conv["detectors_start_ahead"] else (lambda block: block)
     if "side" in b:
         a, e = b["side"]
-        o[a:e] = _rotate(o[a:e])
-    o[b["steering"][0]] = np.clip((state["steering"] + 1.0) / 2.0, 0.0, 1.0)
-    o[b["prev_steer"][0]] = np.clip((state["last_action"][0] + 1.0) / 2.0, 0.0, 1.0)
-    o[b["prev_throttle"][0]] = np.clip((state["last_action"][1] + 1.0) / 2.0, 0.0, 1.0)
+        o[a:e] = turn(o[a:e])
+    if not conv["metadrive_ego_obs"]:
+        if not conv["metadrive_steering_obs"]:
+            o[b["steering"][0]] = np.clip((state["steering"] + 1.0) / 2.0, 0.0, 1.0)
+        o[b["prev_steer"][0]] = np.clip((state["last_action"][0] + 1.0) / 2.0, 0.0, 1.0)
+        o[b["prev_throttle"][0]] = np.clip((state["last_action"][1] + 1.0) / 2.0, 0.0, 1.0)
     if "lateral" in b:
-        i = b["lateral"][0]
-        o[i] = 1.0 - o[i]
+        if not conv["metadrive_ego_obs"]:
+            i = b["lateral"][0]
+            o[i] = 1.0 - o[i]
     else:
         a, e = b["lane_line"]
-        o[a:e] = state["lane_line"] if state.get("lane_line") is not None else _rotate(o[a:e])
+        o[a:e] = state["lane_line"] if state.get("lane_line") is not None else turn(o[a:e])
     if "toll" in b:
         a, _ = b["toll"]
         inside = state.get("toll_inside", False)
