@@ -70,5 +70,5 @@ add_test(NAME fidelity_authors_policies
          COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/authors_check.py
                  --copo-eval $<TARGET_FILE:copo_eval> --exports ${PROJECT_SOURCE_DIR}/tests/data/authors
                  --metadrive ${FIDELITY_DATA}/authors_policies_in_metadrive.csv
-                 --set road_network_version=2 --episodes 40)
+                 --set road_network_version=3 --episodes 40)
 set_tests_properties(fidelity_authors_policies PROPERTIES LABELS "fidelity;long" TIMEOUT 900)

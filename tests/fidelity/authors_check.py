@@ -26,7 +26,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a config field for the evaluation (repeatable): the exports' saved "
                          "scene settings predate some of MetaDrive's rules, e.g. "
-                         "road_network_version=2 evaluates them in the latest networks")
+                         "road_network_version=3 evaluates them in the latest networks")
     ap.add_argument("policies", nargs="*",
                     default=["copo_inter", "ippo_inter", "ccppo_inter", "copo_round", "ippo_round",
                              "ccppo_round"])

@@ -23,7 +23,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # policy's own, as obs_adapter.py gives them in MetaDrive.
 METADRIVE_TASK = ["spawn_at_rest=false", "lidar_sees_every_height=false",
                   "spawn_slots_from_road_start=false", "uniform_vehicles=false",
-                  "line_contact_at_centre=false", "road_network_version=2", "delay_done=25",
+                  "line_contact_at_centre=false", "road_network_version=3", "delay_done=25",
                   "yaw_rate_from_body=false"]
 
 
