@@ -54,6 +54,13 @@ add_test(NAME fidelity_drive_roundabout
          COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
                  --copo-replay $<TARGET_FILE:copo_replay> --scene roundabout --check drive
                  ${FIDELITY_DATA}/drive/roundabout_copo_s0_seed1000_240.csv.gz)
+# The drive of a Bottleneck policy trained on road network version 2 (episode seed 1000, 200
+# steps): its agents meet the yellow line and the westward destination road (version 3's rules;
+# on version 2 its done_agreement is 0.30).
+add_test(NAME fidelity_drive_bottleneck
+         COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
+                 --copo-replay $<TARGET_FILE:copo_replay> --scene bottleneck --check drive
+                 ${FIDELITY_DATA}/drive/bottleneck_copo_network2_s0_seed1000_200.csv.gz)
 get_property(fidelity_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${fidelity_tests})
   list(FIND FIDELITY_GAPS ${t} gap)

@@ -54,4 +54,10 @@ PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$ROOT/build/python" $PY "$ROOT/tests/fide
   --runs roundabout_copo_s0 --episodes 1 --out "$tmp/drive.csv" \
   --trace-out "$tmp/drive_{run}.csv" --trace-steps 240 > /dev/null 2>&1
 gzip -9n -c "$tmp/drive_roundabout_copo_s0.csv" > "$OUT/drive/roundabout_copo_s0_seed1000_240.csv.gz"
+# And a policy trained on road network version 2 driving MetaDrive's Bottleneck (seed 1000, 200
+# steps): its agents reach the yellow line and the westward destination.
+PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$ROOT/build/python" $PY "$ROOT/tests/fidelity/metadrive/drive_our_policies.py" \
+  --runs bottleneck_copo_network2_s0 --episodes 1 --out "$tmp/drive.csv" \
+  --trace-out "$tmp/drive_{run}.csv" --trace-steps 200 > /dev/null 2>&1
+gzip -9n -c "$tmp/drive_bottleneck_copo_network2_s0.csv" > "$OUT/drive/bottleneck_copo_network2_s0_seed1000_200.csv.gz"
 du -sh "$OUT"
