@@ -127,6 +127,7 @@ TrainConfig from_saved_proto(const proto::Experiment& saved) {
   if (!scene.has_line_contact_at_centre()) scene.set_line_contact_at_centre(true);
   if (!scene.has_road_network_version()) scene.set_road_network_version(1);
   if (!scene.has_yaw_rate_from_body()) scene.set_yaw_rate_from_body(true);
+  if (!scene.has_next_checkpoint_at_road_centre()) scene.set_next_checkpoint_at_road_centre(true);
   if (!e.has_num_envs()) e.set_num_envs(1);
   if (!e.has_update_threads()) e.set_update_threads(1);
   if (!e.has_fragment_length()) e.set_fragment_length(0);

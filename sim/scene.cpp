@@ -83,6 +83,8 @@ Scene::Scene(const SceneConfig& config, std::unique_ptr<BackgroundTraffic> traff
     const Lane& lane0 = r.lanes[0];
     const double n = static_cast<double>(r.lanes.size());
     road_checkpoint_.push_back(lane0.position(lane0.length(), -(0.5 * n - 0.5) * lane0.width()));
+    road_end_.push_back(lane0.position(lane0.length(), 0.0));
+    road_end_across_.push_back(lane0.position(lane0.length(), -lane0.width()) - road_end_.back());
   }
   const size_t capacity = 4 * static_cast<size_t>(network_->spawn_capacity()) + 16;
   agents_.reserve(capacity);

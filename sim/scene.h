@@ -184,8 +184,9 @@ class Scene {
   std::vector<AgentState> agents_;            // in spawn order; alive and obstacle agents
   std::vector<int> id_to_index_;              // agent id -> index in agents_, -1 when gone
   std::vector<Obstacle> obstacles_;
-  std::vector<int> obstacle_of_agent_;  // index in agents_ -> index in obstacles_ (or -1)
-  std::vector<Vec2> road_checkpoint_;   // road centre at the end of each road
+  std::vector<int> obstacle_of_agent_;            // index in agents_ -> index in obstacles_ (or -1)
+  std::vector<Vec2> road_checkpoint_;             // road centre at the end of each road
+  std::vector<Vec2> road_end_, road_end_across_;  // lane 0's end, and one lane width across
   std::vector<float> obs_buffer_;
   std::vector<int> result_agent_index_;
   std::vector<Action> pending_;        // this step's action per index in agents_

@@ -77,6 +77,11 @@ struct SceneConfig {
   // The ego state's yaw rate from the body's heading change over the step, instead of from
   // headings one physics substep old at both ends, as MetaDrive's node heading lags its body's.
   bool yaw_rate_from_body = false;
+  // The navigation's next checkpoint at the centre of the next road's end, instead of MetaDrive's
+  // point: its navigation offsets both checkpoints from their road's lane 0 by the current
+  // road's (lanes / 2 - 0.5) lane widths (base_navigation.py _get_info_for_checkpoint), which is
+  // off the next road's centre where the two differ in lanes (the Bottleneck's merges).
+  bool next_checkpoint_at_road_centre = false;
   // The road networks' version (kLatestRoadNetwork above); older runs read 1.
   int road_network_version = kLatestRoadNetwork;
   // Fraction of newly spawned vehicles that the rule-based driver controls (mixed populations:

@@ -91,8 +91,14 @@ void Scene::write_observation(const AgentState& a, float* out, int self_obstacle
     const int next_road =
         a.route_pos + 1 < static_cast<int>(route.size()) ? route[a.route_pos + 1] : road_id;
     const int checkpoints[2] = {road_id, next_road};
+    // MetaDrive offsets the next checkpoint as the current road's centre is offset.
+    const int lanes_now = static_cast<int>(road.lanes.size());
+    const Vec2 next_point =
+        config_.next_checkpoint_at_road_centre
+            ? road_checkpoint_[next_road]
+            : road_end_[next_road] + road_end_across_[next_road] * (0.5 * lanes_now - 0.5);
     for (int c = 0; c < 2; ++c) {
-      Vec2 d = road_checkpoint_[checkpoints[c]] - p;
+      Vec2 d = (c == 0 ? road_checkpoint_[road_id] : next_point) - p;
       const double dn = d.norm();
       if (dn > kNaviDistance) d = d * (kNaviDistance / dn);
       o[0] = unit((d.dot(fwd) / kNaviDistance + 1.0) * 0.5);

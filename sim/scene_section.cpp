@@ -21,6 +21,7 @@
   X(uniform_vehicles) \
   X(line_contact_at_centre) \
   X(yaw_rate_from_body) \
+  X(next_checkpoint_at_road_centre) \
   X(road_network_version) \
   X(lidar_range) \
   X(lidar_rays) \

@@ -177,6 +177,7 @@ TEST(SavedConfigs, FieldsOlderCheckpointsLackKeepTheirOldValues) {
   old.mutable_scene()->clear_line_contact_at_centre();
   old.mutable_scene()->clear_road_network_version();
   old.mutable_scene()->clear_yaw_rate_from_body();
+  old.mutable_scene()->clear_next_checkpoint_at_road_centre();
   const TrainConfig saved = from_saved_proto(old);
   // The scene as it was before it followed MetaDrive 0.2.5 in these (tests/fidelity).
   EXPECT_TRUE(saved.scene.spawn_at_rest);
@@ -187,6 +188,7 @@ TEST(SavedConfigs, FieldsOlderCheckpointsLackKeepTheirOldValues) {
   EXPECT_TRUE(saved.scene.line_contact_at_centre);
   EXPECT_EQ(saved.scene.road_network_version, 1);
   EXPECT_TRUE(saved.scene.yaw_rate_from_body);
+  EXPECT_TRUE(saved.scene.next_checkpoint_at_road_centre);
   EXPECT_EQ(saved.lcf_gradient, "product_of_means");
   EXPECT_EQ(saved.neighbourhood, "acted");
   EXPECT_EQ(saved.scene.respawn_rule, "fill_in_order");
@@ -200,7 +202,7 @@ TEST(SavedConfigs, FieldsOlderCheckpointsLackKeepTheirOldValues) {
   EXPECT_FALSE(fresh.scene.spawn_at_rest || fresh.scene.lidar_sees_every_height ||
                fresh.scene.detectors_start_ahead || fresh.scene.spawn_slots_from_road_start ||
                fresh.scene.uniform_vehicles || fresh.scene.line_contact_at_centre ||
-               fresh.scene.yaw_rate_from_body);
+               fresh.scene.yaw_rate_from_body || fresh.scene.next_checkpoint_at_road_centre);
   EXPECT_EQ(fresh.scene.road_network_version, sim::kLatestRoadNetwork);
   EXPECT_EQ(fresh.num_envs, 4);
   EXPECT_NE(training_difference(saved, fresh), "");

@@ -33,13 +33,18 @@ foreach(scene intersection roundabout tollgate bottleneck parking_lot)
   endif()
   foreach(check obs endings)
     set(kind observations)
+    set(extra)
     if(check STREQUAL "endings")
       set(kind endings)
+    elseif(scene STREQUAL "roundabout" OR scene STREQUAL "bottleneck")
+      # Where each spawn road's destinations share their first two roads, the replay's
+      # inferred destination gives MetaDrive's navigation at step 0 (check_replay.py).
+      set(extra --navigation)
     endif()
     add_test(NAME fidelity_${check}_${scene}
              COMMAND ${FIDELITY_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py
                      --copo-replay $<TARGET_FILE:copo_replay> --scene ${scene} --check ${kind}
-                     ${FIDELITY_DATA}/multiagent/${md}_seed0.csv.gz
+                     ${extra} ${FIDELITY_DATA}/multiagent/${md}_seed0.csv.gz
                      ${FIDELITY_DATA}/multiagent/${md}_seed1.csv.gz)
   endforeach()
   add_test(NAME fidelity_geometry_${scene}

@@ -6,6 +6,9 @@
 dynamics:      pos_err_m <= 0.1 at step 50 and <= 0.5 at step 200, heading within 1 degree and
                speed within 0.5 km/h over the first 50 steps (single-vehicle traces);
 observations:  at step 0 the ego state within 1e-3, and the lidar and detectors within 0.01;
+               with --navigation the navigation too (where the replay knows each agent's
+               destination: the traces do not record it, and in the Intersection and the
+               Parking Lot several destinations tie at step 0 with different second checkpoints);
 endings:       done_agreement >= 0.9 (multi-agent traces).
 drive:         a trained policy's drive (drive_our_policies.py --trace-out), over the whole trace:
                done_agreement >= 0.9 (its crashes into standing vehicles and its arrivals), and
@@ -49,8 +52,11 @@ def main():
     ap.add_argument("--copo-replay", required=True)
     ap.add_argument("--scene", required=True)
     ap.add_argument("--check", required=True, choices=sorted(LIMITS))
+    ap.add_argument("--navigation", action="store_true",
+                    help="observations: hold the navigation block to 0.01 as well")
     ap.add_argument("traces", nargs="+")
     a = ap.parse_args()
+    limits = LIMITS[a.check] + ([("obs_err_max_by_block.navigation", 0.01)] if a.navigation else [])
     failed = 0
     for trace in a.traces:
         out = subprocess.run([a.copo_replay, "--scene", a.scene, "--trace", trace, "--json"] +
@@ -61,7 +67,7 @@ def main():
             continue
         report = json.loads(out.stdout)
         problems, values = [], []
-        for path, limit in LIMITS[a.check]:
+        for path, limit in limits:
             v = lookup(report, path)
             if v is None:
                 continue  # a block this scene does not have

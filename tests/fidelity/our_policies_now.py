@@ -24,7 +24,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 METADRIVE_TASK = ["spawn_at_rest=false", "lidar_sees_every_height=false",
                   "spawn_slots_from_road_start=false", "uniform_vehicles=false",
                   "line_contact_at_centre=false", "road_network_version=3", "delay_done=25",
-                  "yaw_rate_from_body=false"]
+                  "yaw_rate_from_body=false", "next_checkpoint_at_road_centre=false"]
 
 
 def mean(rows, key):
