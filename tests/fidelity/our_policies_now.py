@@ -50,11 +50,14 @@ def main():
     for (scene, run), rows in md.items():
         policy = os.path.join(a.campaign, run, "policy.bin")
         if not os.path.exists(policy):
-            raise SystemExit("%s is not in the working tree: deploy/fetch_exports.sh restores the "
+            raise SystemExit("%s is not in the working tree: deploy/campaign/fetch_exports.sh restores the "
                              "exports kept on the results branch" % policy)
         then = next(r for r in csv.DictReader(open(os.path.join(a.campaign, run, "protocols.csv")))
                     if r["protocol"] == "final")
-        sets = METADRIVE_TASK + (["tollgate_metadrive_rules=true"] if scene == "tollgate" else [])
+        # The Tollgate's rules stay the policy's own: evaluated, MetaDrive's differ from ours only
+        # in the wait flag of the observation (one counter shared by every agent), which
+        # obs_adapter.py gives a policy as it trained with it (ours: its own steps).
+        sets = METADRIVE_TASK
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "eval.csv")
             subprocess.run([a.copo_eval, "--policy", policy, "--episodes", str(a.episodes),

@@ -71,7 +71,10 @@ Entry by entry (ego block, then navigation, lidar, scene extras), ours vs MetaDr
     the toll block, this agent's own steps inside >= 30, kept after it leaves]; theirs
     marl_tollgate.py:96-104: [inside, in_toll_time > 30] and both 0 outside the block, with
     in_toll_time a counter of the observation object (reset only by the env's reset,
-    marl_tollgate.py:93). REPLACED by ours, from the per-agent count kept by TollCounter.
+    marl_tollgate.py:93), and every agent's observation is that one object. REPLACED by ours,
+    from the per-agent count kept by TollCounter, for a policy trained on our rules; a policy
+    trained with tollgate_metadrive_rules (which share one counter as MetaDrive does) reads
+    MetaDrive's own.
 """
 import numpy as np
 
@@ -121,7 +124,8 @@ def vehicle_state(vehicle, steer_sign=STEER_SIGN, toll_steps=0):
 # Runs before the scenes followed MetaDrive's detectors (road_network_version 1) saved
 # detectors_start_ahead true; the entries above describe those. A policy trained on MetaDrive's
 # detector convention reads the two detectors unrotated.
-LEGACY_CONVENTIONS = dict(detectors_start_ahead=True, metadrive_ego_obs=False, metadrive_steering_obs=False)
+LEGACY_CONVENTIONS = dict(detectors_start_ahead=True, metadrive_ego_obs=False, metadrive_steering_obs=False,
+                          tollgate_metadrive_rules=False)
 
 
 def conventions(config_text):
@@ -157,7 +161,8 @@ def adapt(scene, md_obs, state, conv=LEGACY_CONVENTIONS):
     else:
         a, e = b["lane_line"]
         o[a:e] = state["lane_line"] if state.get("lane_line") is not None else turn(o[a:e])
-    if "toll" in b:
+    if "toll" in b and not conv["tollgate_metadrive_rules"]:
+        # A policy trained with MetaDrive's rules reads MetaDrive's own flags (10 above).
         a, _ = b["toll"]
         inside = state.get("toll_inside", False)
         o[a] = 1.0 if inside else 0.0
