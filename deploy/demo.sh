@@ -5,8 +5,7 @@
 # for 10 k env steps with a learner and two actors on loopback (deploy/train.sh).
 # Usage: deploy/demo.sh [--scene NAME] [--out DIR]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 SCENE=roundabout
 OUT="$ROOT/runs/demo"
 while [ $# -gt 0 ]; do

@@ -15,7 +15,7 @@ while [ $# -gt 0 ]; do
     *) echo "discovery.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 source "$ROOT/deploy/secure_default.sh"
 if [ "$INSECURE" -eq 0 ]; then
   echo "discovery.sh: Fast DDS 2.9 cannot secure a discovery server (secure discovery servers came" \

@@ -10,7 +10,7 @@
 # New coverage-increasing inputs go to build-fuzz/new/<target> (copy the good ones into the
 # corpus); a crash leaves build-fuzz/crash-* and makes this script fail.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 BUILD="${COPO_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 SECONDS_EACH=60 TARGETS=(fragment config checkpoint)
 while [ $# -gt 0 ]; do

@@ -7,8 +7,7 @@
 #          (--peers IP,IP... | --discovery-server IP:PORT with --insecure) [--transport udp]
 #          [--interface IP] [other copo_learner flags]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 CONFIG="" RUN_ID="" RUN_DIR="" ARGS=() SECURE_DIR="" INSECURE=0 DISCOVERY=0
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -7,7 +7,7 @@
 #                             listeners, heartbeats, sending credit), in build-tsan/
 # Suppressions (deploy/sanitizers/*.supp) name only findings inside the Debian libraries.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 KIND="${1:-}"
 case "$KIND" in
   asan|tsan) ;;

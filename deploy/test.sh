@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs, builds and runs every test with ctest, then fuzzes briefly.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 bash "$ROOT/deploy/build.sh"
 cd "$BUILD"
 ctest --output-on-failure -j"$(nproc)" -LE "long|fidelity_gap"

@@ -20,8 +20,7 @@
 #   --set        a config field: scene (num_agents=20, lidar_range=30, reward.success_reward=5)
 #                or top-level (seed=3, lr=1e-4); keys as in common/proto/experiment.proto
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 SCENE=intersection ALGO=copo ACTORS=2 STEPS="" CONFIG="" RUN_DIR="" DOMAIN=0 FRAGMENT=0
 RESUME="" LAG=4 SCENES=0 SNAPSHOT=0 EXTRA=() SECURE=() LEARNER_THREADS=0 TRANSPORT=shm,udp
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "train.sh: $1 needs a value" >&2; exit 2; }; }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# deploy/import_authors_policy.py on small .npz files made here: a TF network (fc_1, fc_2,
+# deploy/campaign/import_authors_policy.py on small .npz files made here: a TF network (fc_1, fc_2,
 # fc_out kernels, in x out) and the same network in torch's layout (out x in) give the same
 # weights file, in common/nn/mlp.h's order; copo_export --import-weights takes it only under a
 # config whose scene gives that many inputs.
@@ -36,11 +36,11 @@ with open(f"{sys.argv[1]}/expected.txt", "w") as f:
         f.write("".join(f"{float(-(100 * k + o))!r}\n" for o in range(n_out)))
 PY
 for f in tf torch; do
-  python3 "$ROOT/deploy/import_authors_policy.py" "$TMP/$f.npz" "$TMP/$f.txt" > /dev/null || fail "$f: conversion failed"
+  python3 "$ROOT/deploy/campaign/import_authors_policy.py" "$TMP/$f.npz" "$TMP/$f.txt" > /dev/null || fail "$f: conversion failed"
   cmp -s "$TMP/$f.txt" "$TMP/expected.txt" || fail "$f: $(diff "$TMP/$f.txt" "$TMP/expected.txt" | head)"
 done
 python3 -c "import zipfile; zipfile.ZipFile('$TMP/none.npz', 'w').writestr('x.npy', b'')"
-python3 "$ROOT/deploy/import_authors_policy.py" "$TMP/none.npz" "$TMP/none.txt" > "$TMP/log" 2>&1 && fail "an .npz without a policy was converted"
+python3 "$ROOT/deploy/campaign/import_authors_policy.py" "$TMP/none.npz" "$TMP/none.txt" > "$TMP/log" 2>&1 && fail "an .npz without a policy was converted"
 grep -q "not a .npy array" "$TMP/log" || fail "no reason given: $(cat "$TMP/log")"
 # A network that does not fit the config (hidden sizes, then inputs) is refused and nothing is
 # written; an export already at --out is kept.

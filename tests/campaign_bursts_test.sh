@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# deploy/campaign_bursts.py on a synthetic collected run: onsets only after --after, two onsets
+# deploy/campaign/campaign_bursts.py on a synthetic collected run: onsets only after --after, two onsets
 # close together or within one burst merged into one burst, a burst's length and peak, the KL of
 # the update before the onset, its lead-up (a jump or a climb), a burst still on at the end, the
 # split by source of a run with ends_by_source.csv, and clear errors for a bad tree or flags.
@@ -8,7 +8,7 @@ ROOT="${1:?source dir}"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
-bursts() { python3 "$ROOT/deploy/campaign_bursts.py" "$TMP/c" "$@"; }
+bursts() { python3 "$ROOT/deploy/campaign/campaign_bursts.py" "$TMP/c" "$@"; }
 # progress ROWS...: each row "OUT_OF_ROAD KL"; iteration i is at i * 1000 env steps.
 progress() {
   local dir="$TMP/c/$1" i=0; shift
@@ -72,6 +72,6 @@ echo "$out" | grep -q -- '--back <= --onset' || fail "flag error: $out"
 echo "env_steps,kl" > "$TMP/c/bottleneck_ipo_s0/progress.csv"
 out="$(bursts 2>&1)" && fail "a progress.csv without out_of_road_rate accepted"
 echo "$out" | grep -q 'bottleneck_ipo_s0/progress.csv: unreadable progress' || fail "named error: $out"
-out="$(python3 "$ROOT/deploy/campaign_bursts.py" "$TMP/none" 2>&1)" && fail "an empty tree accepted"
+out="$(python3 "$ROOT/deploy/campaign/campaign_bursts.py" "$TMP/none" 2>&1)" && fail "an empty tree accepted"
 echo "$out" | grep -q 'no collected runs' || fail "empty tree error: $out"
 echo "campaign_bursts: all checks passed"

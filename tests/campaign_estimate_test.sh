@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# deploy/campaign_estimate.py on synthetic collected runs: the median of the configuration's
+# deploy/campaign/campaign_estimate.py on synthetic collected runs: the median of the configuration's
 # runs with their collection time, the fall-backs (algorithm, preset, every run), the share of
 # steps left, and the earlier runs rescaled to the pace of the recent ones.
 set -uo pipefail
@@ -17,7 +17,7 @@ run() {
   printf 'cpu: test\ncollected: %s\ncollect_seconds: %s\n' "$4" "$3" > "$TMP/c/$1/hardware.txt"
 }
 old="2026-01-01T00:00:00Z" new="$(date -u +%FT%TZ)"
-est() { python3 "$ROOT/deploy/campaign_estimate.py" --collect "$TMP/c" "$@"; }
+est() { python3 "$ROOT/deploy/campaign/campaign_estimate.py" --collect "$TMP/c" "$@"; }
 run intersection_copo_s0 1000 0 "$old"
 run intersection_copo_s1 3000 0 "$old"
 run intersection_copo_s2 5000 0 "$old"
@@ -38,7 +38,7 @@ run intersection_copo_s3 1500 0 "$new"
 mkdir -p "$TMP/c/bottleneck_copo_s0" && echo "env_steps" > "$TMP/c/bottleneck_copo_s0/progress.csv" && touch "$TMP/c/bottleneck_copo_s0/protocols.csv"
 [ "$(est bottleneck_copo_s1 | cut -d' ' -f2-)" = "median of 4 copo runs on any scene, the earlier at 0.50 of their time (1 recent runs)" ] \
   || fail "a broken run was counted: $(est bottleneck_copo_s1)"
-[ "$(python3 "$ROOT/deploy/campaign_estimate.py" --collect "$TMP/none" x_s0)" = "unknown no collected run" ] || fail "no runs"
-python3 "$ROOT/deploy/campaign_estimate.py" --collect "$TMP/c" nonsense > "$TMP/log" 2>&1 && fail "a bad name was accepted"
+[ "$(python3 "$ROOT/deploy/campaign/campaign_estimate.py" --collect "$TMP/none" x_s0)" = "unknown no collected run" ] || fail "no runs"
+python3 "$ROOT/deploy/campaign/campaign_estimate.py" --collect "$TMP/c" nonsense > "$TMP/log" 2>&1 && fail "a bad name was accepted"
 grep -q "run name 'nonsense' is not SCENE_ALGO_sSEED" "$TMP/log" || fail "bad name: $(cat "$TMP/log")"
 echo "campaign estimate: PASS"

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# deploy/campaign_lanes.sh: a lane started from a frozen copy trains the plan's first run in the
+# deploy/campaign/campaign_lanes.sh: a lane started from a frozen copy trains the plan's first run in the
 # background, status names it, a second start keeps it, --refreeze is refused while it runs,
 # and stop ends the whole process group with the run's checkpoint written, so a start resumes.
 set -uo pipefail
 ROOT="${1:?source dir}" BUILD="${2:?build dir}"
 export COPO_BUILD_DIR="$BUILD"
 TMP="$(mktemp -d)"
-LANES=(bash "$ROOT/deploy/campaign_lanes.sh")
+LANES=(bash "$ROOT/deploy/campaign/campaign_lanes.sh")
 OPTS=(--lanes 1 --out "$TMP/camp" --collect "$TMP/collected" --freeze "$TMP/frozen")
 cleanup() { "${LANES[@]}" stop "${OPTS[@]}" > /dev/null 2>&1; rm -rf "$TMP"; }
 trap cleanup EXIT
@@ -24,7 +24,7 @@ grep -q "lane 1: started" "$TMP/log" || fail "start: $(cat "$TMP/log")"
 if [ -f "/proc/$(cat "$TMP/frozen/lane1.pid")/autogroup" ]; then
   grep -q "nice 19" "/proc/$(cat "$TMP/frozen/lane1.pid")/autogroup" || fail "lane autogroup: $(cat "/proc/$(cat "$TMP/frozen/lane1.pid")/autogroup")"
 fi
-[ -x "$TMP/frozen/build/learner/copo_train" ] && [ -f "$TMP/frozen/root/deploy/campaign.sh" ] || fail "no frozen copy"
+[ -x "$TMP/frozen/build/learner/copo_train" ] && [ -f "$TMP/frozen/root/deploy/campaign/campaign.sh" ] && [ -f "$TMP/frozen/root/deploy/lib.sh" ] || fail "no frozen copy"
 run="$TMP/camp/intersection_copo_s5"
 for _ in $(seq 1 240); do
   [ "$(wc -l < "$run/progress.csv" 2> /dev/null || echo 0)" -ge 2 ] && break

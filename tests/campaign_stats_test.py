@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""deploy/campaign_table.py's statistics against known values: Student's t two-sided p values
+"""deploy/campaign/campaign_table.py's statistics against known values: Student's t two-sided p values
 (tables: t 2.228 at 10 df and 12.706 at 1 df are p 0.05; t 2.0 at 10 df is 0.0734), the normal
 limit, a brute-force integral of the t density at a fractional df, and the Welch-Satterthwaite
 degrees of freedom computed by hand."""
@@ -7,7 +7,7 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "deploy"))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "deploy", "campaign"))
 import campaign_table as ct  # noqa: E402
 
 

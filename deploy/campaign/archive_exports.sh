@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
 # Moves policy exports off main onto the branch `results` (docs/results/EXPORTS.md), the way
-# deploy/fetch_exports.sh brings them back: for each PATH (a policy.bin under docs/results, or a
+# deploy/campaign/fetch_exports.sh brings them back: for each PATH (a policy.bin under docs/results, or a
 # run folder holding one) it adds the file to the branch at the same path (a new commit on the
 # branch, made with a temporary index, so nothing is checked out), lists its sha256 in
 # docs/results/EXPORTS.sha256, ignores it in docs/results/.gitignore and removes it from main's
 # index (git rm --cached; the file stays in the working tree). Commit main afterwards, and push
 # both: git push origin main results. Idempotent: an export already listed with the same sha256
 # is only untracked; one listed with another is refused.
-# Usage: deploy/archive_exports.sh [--remove] PATH...
+# Usage: deploy/campaign/archive_exports.sh [--remove] PATH...
 #   --remove     also delete the files from the working tree once they are on the branch (by
-#                default they stay, ignored; deploy/fetch_exports.sh restores them either way)
+#                default they stay, ignored; deploy/campaign/fetch_exports.sh restores them either way)
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 LIST="docs/results/EXPORTS.sha256" IGNORE="docs/results/.gitignore" BRANCH="results"
 REMOVE=0 PATHS=()
 die() { echo "archive_exports.sh: $*" >&2; exit 2; }
@@ -26,7 +26,7 @@ done
 [ ${#PATHS[@]} -gt 0 ] || die "give the exports or run folders to move (see --help)"
 cd "$ROOT"
 git rev-parse --verify -q "refs/heads/$BRANCH" > /dev/null \
-  || die "no local branch $BRANCH: run deploy/fetch_exports.sh first (it fetches it)"
+  || die "no local branch $BRANCH: run deploy/campaign/fetch_exports.sh first (it fetches it)"
 files=()
 for p in "${PATHS[@]}"; do
   case "$p" in /*) p="${p#"$ROOT"/}" ;; esac

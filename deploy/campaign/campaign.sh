@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The campaign of issue 17 as one ordered list of 1 M-step runs, most needed first. Start one
 # lane per free core, on one machine or several sharing the run directory: the lanes walk the
-# same list, and deploy/sweep.sh locks each run, so each is trained once. Resumable: a stopped
+# same list, and deploy/campaign/sweep.sh locks each run, so each is trained once. Resumable: a stopped
 # lane continues its run from the last checkpoint, and a run collected into the campaign
 # directory (on any machine) is never trained again.
-# Usage: deploy/campaign.sh [--out runs/campaign] [--collect docs/results/campaign] [--status]
+# Usage: deploy/campaign/campaign.sh [--out runs/campaign] [--collect docs/results/campaign] [--status]
 #          [--until WHEN]
 #   --status   list every run of the plan and its state (collected, finished, being trained,
 #              env steps so far, not started); trains nothing
@@ -12,12 +12,12 @@
 #   --until    start (or resume) no run that is not expected to end, collected, by WHEN (what
 #              date -d reads: "05:30", "2026-12-18 05:30 UTC", "+150 min"), so that a session's
 #              end, whose machine takes the run directory with it, cuts no run off; the
-#              expectation is deploy/campaign_estimate.py's (the collected runs' median); a lane
+#              expectation is deploy/campaign/campaign_estimate.py's (the collected runs' median); a lane
 #              passes by the runs that do not fit and ends when none does
 # Set COPO_BUILD_DIR to train with a frozen build while the tree is being rebuilt, and run the
-# lane at a low priority beside other work: nice -n 19 deploy/campaign.sh
+# lane at a low priority beside other work: nice -n 19 deploy/campaign/campaign.sh
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 source "$ROOT/deploy/csv.sh"
 OUT="$ROOT/runs/campaign" COLLECT="$ROOT/docs/results/campaign" STATUS=0 UNTIL=""
 while [ $# -gt 0 ]; do
@@ -121,7 +121,7 @@ fits() {
   [ -n "$UNTIL" ] || return 0
   [ -f "$COLLECT/$name/protocols.csv" ] || [ -f "$dir/done" ] && return 0  # sweep.sh passes it by
   [ -f "$dir/progress.csv" ] && done="$(csv_last "$dir/progress.csv" env_steps 2> /dev/null || echo 0)"
-  read -r est basis < <(python3 "$ROOT/deploy/campaign_estimate.py" --collect "$COLLECT" \
+  read -r est basis < <(python3 "$ROOT/deploy/campaign/campaign_estimate.py" --collect "$COLLECT" \
     --done "${done:-0}" --steps "$STEPS" "$name")
   [[ "$est" =~ ^[0-9]+$ ]] || return 0  # "unknown": nothing collected to go by
   if [ $(($(date +%s) + est)) -gt "$UNTIL" ]; then
@@ -134,7 +134,7 @@ while read -r scene algo seed; do
   name="${scene}_${algo}_s${seed}"
   fits "$name" "$OUT/$name" || continue
   # A run that another lane holds is passed by (sweep.sh); this lane takes the next.
-  bash "$ROOT/deploy/sweep.sh" --scenes "$scene" --algos "$algo" --seeds "$seed" --steps "$STEPS" \
+  bash "$ROOT/deploy/campaign/sweep.sh" --scenes "$scene" --algos "$algo" --seeds "$seed" --steps "$STEPS" \
     --snapshot-every "$SNAPSHOT" --out "$OUT" --collect "$COLLECT" < /dev/null || exit $?
 done < <(runs)
 if [ -n "$UNTIL" ]; then

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The out-of-road bursts in the training curves of the collected campaign runs.
 
-    python3 deploy/campaign_bursts.py docs/results/campaign [--after 300000] [--onset 0.35]
+    python3 deploy/campaign/campaign_bursts.py docs/results/campaign [--after 300000] [--onset 0.35]
 
 A burst is a stretch of iterations in which the share of lives that end out of road jumps from
 its usual few per cent: an onset is an iteration after --after env steps (once the policies

@@ -2,14 +2,14 @@
 """How long a run of the campaign is expected to take, from the runs already collected: the
 median wall-clock of the collected runs of its configuration (SCENE_ALGO), or with none, of its
 algorithm on any scene, or with none, of every collected run; plus their collection time (the
-evaluations of deploy/collect_run.sh), scaled by the share of env steps still to train.
+evaluations of deploy/campaign/collect_run.sh), scaled by the share of env steps still to train.
 Machines and their load differ from session to session, so the runs collected before the last
 --recent-hours (default 6) are rescaled to this machine's pace: the median, over the recent
 runs, of their time against the median of the earlier runs of their configuration (1 without
-such pairs). deploy/campaign.sh --until uses it so that no lane starts a run that cannot end before the
+such pairs). deploy/campaign/campaign.sh --until uses it so that no lane starts a run that cannot end before the
 session does: a run cut off with its machine is lost, as the run directory does not outlive it.
 
-    python3 deploy/campaign_estimate.py --collect docs/results/campaign [--done N] [--steps N]
+    python3 deploy/campaign/campaign_estimate.py --collect docs/results/campaign [--done N] [--steps N]
         [--recent-hours H] NAME
 
 prints "SECONDS BASIS" (e.g. "2510 median of 4 intersection_copo_authors_code runs, the earlier

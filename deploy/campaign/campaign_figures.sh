@@ -6,11 +6,11 @@
 #                   Intersection's beside the authors' released CoPO run (success and LCF of
 #                   its progress.csv in decisionforce/CoPO, copo_code/copo/eval/
 #                   demo_raw_checkpoints: docs/results/campaign/authors_intersection_progress.csv).
-# A run directory is SCENE_ALGO_sSEED with a progress.csv (deploy/collect_run.sh writes it).
-# Usage: deploy/campaign_figures.sh [CAMPAIGN_DIR] [OUT_DIR]   (both default docs/results/campaign)
+# A run directory is SCENE_ALGO_sSEED with a progress.csv (deploy/campaign/collect_run.sh writes it).
+# Usage: deploy/campaign/campaign_figures.sh [CAMPAIGN_DIR] [OUT_DIR]   (both default docs/results/campaign)
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
+case "${1:-}" in -h|--help) sed -n '2,10p' "$0"; exit 0 ;; esac
 DIR="${1:-$ROOT/docs/results/campaign}"
 OUT="${2:-$DIR}"
 [ -d "$DIR" ] || { echo "campaign_figures.sh: no directory $DIR" >&2; exit 2; }

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Campaign lanes (issue 17): deploy/campaign.sh started in the background once per lane, from a
+# Campaign lanes (issue 17): deploy/campaign/campaign.sh started in the background once per lane, from a
 # frozen copy of the binaries and of deploy/, so that rebuilding or editing the tree does not
 # touch a run in flight. The lanes share the plan (sweep.sh locks each run) and outlive the shell.
-# Usage: deploy/campaign_lanes.sh start|status|stop [--lanes N] [--out runs/campaign]
+# Usage: deploy/campaign/campaign_lanes.sh start|status|stop [--lanes N] [--out runs/campaign]
 #          [--collect docs/results/campaign] [--freeze DIR] [--refreeze] [--until WHEN]
 #   start      freeze (once: DIR is kept across starts unless --refreeze) and start N lanes
 #              (default: one per core), each with nice 19; a lane already running is kept;
@@ -14,8 +14,7 @@
 #              up to 60 s
 #   --freeze   where the frozen copy and the lane logs and pids live (default: OUT/.frozen)
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 CMD="${1:-}"
 [ $# -gt 0 ] && shift
 case "$CMD" in -h|--help) sed -n '2,15p' "$0"; exit 0 ;; esac
@@ -42,11 +41,12 @@ OUT="$(cd "$OUT" && pwd)" COLLECT="$(cd "$COLLECT" && pwd)"
 FREEZE="${FREEZE:-$OUT/.frozen}"
 TOOLS="copo_train copo_export copo_eval copo_plot"
 
-# A lane is alive when its pid runs campaign.sh (a pid file from before a reboot may name another).
-alive() { [ -f "$1" ] && ps -o args= -p "$(cat "$1")" 2> /dev/null | grep -q "deploy/campaign.sh"; }
+# A lane is alive when its pid runs campaign.sh (a pid file from before a reboot may name another);
+# lanes started before deploy/campaign/ existed run deploy/campaign.sh.
+alive() { [ -f "$1" ] && ps -o args= -p "$(cat "$1")" 2> /dev/null | grep -Eq "deploy/(campaign/)?campaign\.sh"; }
 
 freeze() {
-  if [ -x "$FREEZE/build/learner/copo_train" ] && [ -d "$FREEZE/root/deploy" ] && [ "$REFREEZE" -eq 0 ]; then
+  if [ -x "$FREEZE/build/learner/copo_train" ] && [ -f "$FREEZE/root/deploy/campaign/campaign.sh" ] && [ "$REFREEZE" -eq 0 ]; then
     echo "campaign_lanes.sh: using the frozen copy in $FREEZE (built $(cat "$FREEZE/frozen_at"))" >&2
     return
   fi
@@ -72,6 +72,8 @@ freeze() {
 
 case "$CMD" in
   start)
+    # A copy frozen before deploy/campaign/ existed (its campaign.sh in deploy/) is frozen again.
+    [ -d "$FREEZE/root/deploy" ] && [ ! -f "$FREEZE/root/deploy/campaign/campaign.sh" ] && REFREEZE=1
     for f in "$FREEZE"/lane*.pid; do
       if [ "$REFREEZE" -eq 1 ] && alive "$f"; then
         echo "campaign_lanes.sh: $(basename "$f" .pid) is running: stop the lanes before --refreeze" >&2
@@ -85,7 +87,7 @@ case "$CMD" in
         continue
       fi
       # setsid: a process group of its own (stop signals it whole) that outlives this shell.
-      COPO_BUILD_DIR="$FREEZE/build" setsid nohup nice -n 19 bash "$FREEZE/root/deploy/campaign.sh" \
+      COPO_BUILD_DIR="$FREEZE/build" setsid nohup nice -n 19 bash "$FREEZE/root/deploy/campaign/campaign.sh" \
         --out "$OUT" --collect "$COLLECT" ${UNTIL:+--until "@$UNTIL"} >> "$FREEZE/lane$k.log" 2>&1 < /dev/null &
       pid=$!
       echo "$pid" > "$FREEZE/lane$k.pid"
@@ -125,7 +127,7 @@ case "$CMD" in
       fi
     done
     [ "$any" -eq 1 ] || echo "no lanes started from $FREEZE"
-    bash "$ROOT/deploy/campaign.sh" --out "$OUT" --collect "$COLLECT" --status | tail -1
+    bash "$ROOT/deploy/campaign/campaign.sh" --out "$OUT" --collect "$COLLECT" --status | tail -1
     ;;
   stop)
     pids=()
@@ -157,7 +159,7 @@ case "$CMD" in
     exit 1
     ;;
   *)
-    echo "usage: deploy/campaign_lanes.sh start|status|stop [options] (see --help)" >&2
+    echo "usage: deploy/campaign/campaign_lanes.sh start|status|stop [options] (see --help)" >&2
     exit 2
     ;;
 esac

@@ -4,16 +4,16 @@
 # with the evaluation collect_run.sh made (same episodes and seeds). The evaluation is
 # deterministic, so every column the old file has must come out the same: a run whose figures
 # differ is left untouched and reported, and the script fails. Main keeps one export per scene x
-# algorithm: under docs/results the others are restored first (deploy/fetch_exports.sh); a run
+# algorithm: under docs/results the others are restored first (deploy/campaign/fetch_exports.sh); a run
 # still without one is reported and skipped.
-# Usage: deploy/campaign_reevaluate.sh [DIR (default docs/results/campaign)] [--episodes N]
+# Usage: deploy/campaign/campaign_reevaluate.sh [DIR (default docs/results/campaign)] [--episodes N]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 DIR="$ROOT/docs/results/campaign" EPISODES=20
 while [ $# -gt 0 ]; do
   case "$1" in
     --episodes) EPISODES="${2:?--episodes needs a number}"; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     -*) echo "campaign_reevaluate.sh: unknown argument '$1'" >&2; exit 2 ;;
     *) DIR="$1"; shift ;;
   esac
@@ -22,8 +22,8 @@ done
 DIR="$(cd "$DIR" && pwd)"
 case "$DIR" in
   "$ROOT"/docs/results|"$ROOT"/docs/results/*)
-    bash "$ROOT/deploy/fetch_exports.sh" --quiet "$DIR" \
-      || echo "campaign_reevaluate.sh: deploy/fetch_exports.sh could not restore every export" >&2 ;;
+    bash "$ROOT/deploy/campaign/fetch_exports.sh" --quiet "$DIR" \
+      || echo "campaign_reevaluate.sh: deploy/campaign/fetch_exports.sh could not restore every export" >&2 ;;
 esac
 [ -x "$BUILD/learner/copo_eval" ] || { echo "campaign_reevaluate.sh: $BUILD/learner/copo_eval missing (deploy/build.sh)" >&2; exit 2; }
 export OMP_NUM_THREADS=1
@@ -33,7 +33,7 @@ updated=0 current=0 differ=0 absent=0
 for run in "$DIR"/*_s[0-9]*; do
   [ -f "$run/evaluation.csv" ] || continue
   if [ ! -f "$run/policy.bin" ]; then
-    echo "campaign_reevaluate.sh: $run: no policy.bin (deploy/fetch_exports.sh restores those of docs/results/EXPORTS.sha256); skipped" >&2
+    echo "campaign_reevaluate.sh: $run: no policy.bin (deploy/campaign/fetch_exports.sh restores those of docs/results/EXPORTS.sha256); skipped" >&2
     absent=$((absent + 1))
     continue
   fi

@@ -4,15 +4,15 @@ Table 2 side by side with ours under the three test protocols, the training succ
 last 2 % of env steps, failures per episode, the LCF at the end, Welch t and a bootstrap interval of CoPO
 against IPO per scene, Table 3 (0/25/50/75 % rule-based vehicles) and the compute each run took.
 
-    python3 deploy/campaign_table.py [docs/results/campaign] > table.md
-    python3 deploy/campaign_table.py docs/results/campaign --readme docs/results/README.md
+    python3 deploy/campaign/campaign_table.py [docs/results/campaign] > table.md
+    python3 deploy/campaign/campaign_table.py docs/results/campaign --readme docs/results/README.md
 
 With --readme, the same tables (headings one level down) and the campaign's figures replace the
 part of that Markdown file between the campaign markers (inserted before its first "## " heading
 the first time); the file is rewritten atomically.
 
 Standard library only. A run directory is SCENE_ALGO_sSEED with protocols.csv, progress.csv,
-evaluation.csv and hardware.txt (deploy/collect_run.sh writes them).
+evaluation.csv and hardware.txt (deploy/campaign/collect_run.sh writes them).
 """
 import argparse
 import csv
@@ -302,7 +302,7 @@ def render(root):
     return "\n".join(out) + "\n", runs
 
 
-BEGIN = "<!-- campaign tables: begin (deploy/campaign_table.py --readme) -->"
+BEGIN = "<!-- campaign tables: begin (deploy/campaign/campaign_table.py --readme) -->"
 END = "<!-- campaign tables: end -->"
 
 
@@ -312,7 +312,7 @@ def readme_section(root, readme, tables, runs, command):
              f"The runs collected in `{root}` ({len(runs)} runs): the same tables as its "
              f"`tables.md`, put here by `{command}`. The plan, the protocols and the differences "
              f"from the paper are in its `README.md`. The sections after this one are the earlier "
-             f"runs of `deploy/report.sh` (1-3 seeds).", ""]
+             f"runs of `deploy/campaign/report.sh` (1-3 seeds).", ""]
     for line in tables.splitlines():
         lines.append("#" + line if line.startswith("## ") else line)
     figures = [s for s in SCENES if (root / f"fig2_{s}.png").exists()]
@@ -356,7 +356,7 @@ def main():
         readme = pathlib.Path(args.readme)
         if not readme.exists():
             raise SystemExit(f"{readme}: no such file")
-        command = f"python3 deploy/campaign_table.py {args.root} --readme {args.readme}"
+        command = f"python3 deploy/campaign/campaign_table.py {args.root} --readme {args.readme}"
         update_readme(readme, readme_section(root, readme, tables, runs, command))
     else:
         sys.stdout.write(tables)

@@ -7,11 +7,11 @@
 # (evaluation.csv), the machine it ran on and how long collecting took (hardware.txt), and how
 # lives ended per scene (ends_by_source.csv, about 0.1 MB; runs trained before it have none).
 # Collecting again replaces them.
-# Usage: deploy/collect_run.sh RUN_DIR DEST [--episodes N]
+# Usage: deploy/campaign/collect_run.sh RUN_DIR DEST [--episodes N]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 source "$ROOT/deploy/csv.sh"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+case "${1:-}" in -h|--help) sed -n '2,10p' "$0"; exit 0 ;; esac
 RUN="${1:?usage: collect_run.sh RUN_DIR DEST [--episodes N]}" DEST="${2:?usage: collect_run.sh RUN_DIR DEST}"
 shift 2
 EPISODES=20

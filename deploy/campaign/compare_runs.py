@@ -4,7 +4,7 @@ windows of env steps (mean over the iterations in the window, per run, then mean
 group's runs), the LCF mean at the end and its step per iteration, seconds per update, and a
 Welch t of the groups' window means against the first group. Prints a Markdown table.
 
-Usage: deploy/compare_runs.py [--windows 50000-100000,100000-200000,180000-200000]
+Usage: deploy/campaign/compare_runs.py [--windows 50000-100000,100000-200000,180000-200000]
            LABEL=RUN_DIR[,RUN_DIR...] LABEL=...
 """
 import argparse

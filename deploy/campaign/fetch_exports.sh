@@ -7,12 +7,12 @@
 # that is there and matches is left alone; a file that is there and differs is reported and left
 # alone (move it away to restore the listed one); nothing else in the tree is touched.
 # The restored files are git-ignored (docs/results/.gitignore), so they do not show as untracked.
-# Usage: deploy/fetch_exports.sh [--quiet] [PATH ...]
+# Usage: deploy/campaign/fetch_exports.sh [--quiet] [PATH ...]
 #   PATH: only the exports under these paths, from the repository root (a run folder,
 #         docs/results/runs, ...); default all.
 #   EXPORTS_REMOTE=NAME: fetch from that remote instead of origin.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 LIST_REL="docs/results/EXPORTS.sha256" BRANCH="results" REMOTE="${EXPORTS_REMOTE:-origin}"
 QUIET=0 FILTERS=()
 say() { [ "$QUIET" -eq 1 ] || echo "fetch_exports.sh: $*" >&2; }

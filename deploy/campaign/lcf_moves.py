@@ -8,7 +8,7 @@ steps so that runs of different lengths compare over the same span. Prints a Mar
 --authors-csv also writes the authors' run as env_steps,lcf_mean_deg,lcf_std_deg,success_rate
 for copo_plot.
 
-Usage: deploy/lcf_moves.py [--max-steps 300000] [--authors-csv OUT.csv] LABEL=RUN[,RUN...] ...
+Usage: deploy/campaign/lcf_moves.py [--max-steps 300000] [--authors-csv OUT.csv] LABEL=RUN[,RUN...] ...
   RUN: a run directory, our progress.csv, or the authors' progress.csv.
 """
 import argparse

@@ -1,21 +1,20 @@
 #!/usr/bin/env bash
-# One report over a set of runs named SCENE_ALGO_sSEED (deploy/sweep.sh makes them): learning
+# One report over a set of runs named SCENE_ALGO_sSEED (deploy/campaign/sweep.sh makes them): learning
 # curves per scene (mean and std over seeds; curriculum phases for CL), the LCF of CoPO over
 # training, the evaluation of every final checkpoint (20 episodes, the paper's protocol), the
 # generalisation table with 0 / 25 / 50 / 75 % rule-based vehicles, trajectory figures of the
-# trained populations, and, for runs with snapshots (deploy/sweep.sh --snapshot-every), the test
+# trained populations, and, for runs with snapshots (deploy/campaign/sweep.sh --snapshot-every), the test
 # success of every snapshot over training and the test success under three protocols side by side
 # (final checkpoint; mean of the last three; the authors' best of the top-5 snapshots by training
 # reward plus the final, which the published figures used: copo_eval --run-dir). Writes PNG, CSV
 # and OUT/README.md, which gathers them.
 # A run directory's final file is its checkpoint.bin or its export policy.bin (copo_export), its
 # snapshots snapshots/checkpoint_N.bin or policy_N.bin: results in git keep the exports (those
-# main does not keep are on the branch `results`: deploy/fetch_exports.sh, run first here when
+# main does not keep are on the branch `results`: deploy/campaign/fetch_exports.sh, run first here when
 # --runs is under docs/results).
-# Usage: deploy/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
+# Usage: deploy/campaign/report.sh [--runs DIR] [--out DIR] [--episodes N] [--fractions 0,0.25,0.5,0.75]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 RUNS="$ROOT/runs/sweep" OUT="$ROOT/docs/results" EPISODES=20 FRACTIONS="0,0.25,0.5,0.75"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -32,8 +31,8 @@ done
 # without them the report would leave those runs out.
 case "$(cd "$RUNS" && pwd)" in
   "$ROOT"/docs/results|"$ROOT"/docs/results/*)
-    bash "$ROOT/deploy/fetch_exports.sh" --quiet "$(cd "$RUNS" && pwd)" \
-      || { echo "report.sh: the exports of $RUNS are not all there (deploy/fetch_exports.sh)" >&2; exit 2; } ;;
+    bash "$ROOT/deploy/campaign/fetch_exports.sh" --quiet "$(cd "$RUNS" && pwd)" \
+      || { echo "report.sh: the exports of $RUNS are not all there (deploy/campaign/fetch_exports.sh)" >&2; exit 2; } ;;
 esac
 for t in copo_eval copo_plot copo_export; do
   [ -x "$BUILD/learner/$t" ] || bash "$ROOT/deploy/build.sh"
@@ -210,7 +209,7 @@ done
 {
   echo "# Results"
   echo
-  echo "Made by \`deploy/report.sh --runs $RUNS\` on $(date -u +%F). Evaluation: $EPISODES episodes per"
+  echo "Made by \`deploy/campaign/report.sh --runs $RUNS\` on $(date -u +%F). Evaluation: $EPISODES episodes per"
   echo "checkpoint, stochastic actions, LCF drawn from the learned distribution; mean over seeds of the"
   echo "per-episode means. Training figures: mean and std over seeds, smoothed over 5 iterations."
   echo
@@ -308,6 +307,6 @@ done
 } > "$OUT/README.md"
 # The 1 M-step campaign's tables (issue 17) go first when its collected runs are beside the report.
 if compgen -G "$OUT/campaign/*/protocols.csv" > /dev/null; then
-  python3 "$ROOT/deploy/campaign_table.py" "$OUT/campaign" --readme "$OUT/README.md"
+  python3 "$ROOT/deploy/campaign/campaign_table.py" "$OUT/campaign" --readme "$OUT/README.md"
 fi
 echo "report: $OUT/README.md" >&2

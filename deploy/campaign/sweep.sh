@@ -3,19 +3,18 @@
 # that was stopped (Ctrl-C, a killed process, a replaced machine with the run directory copied
 # over) continues from its last checkpoint; a finished run is skipped. Several machines: give
 # each its own --shard K/N (run i goes to machine i mod N).
-# Usage: deploy/sweep.sh [--scenes "intersection roundabout"] [--algos "copo ipo"]
+# Usage: deploy/campaign/sweep.sh [--scenes "intersection roundabout"] [--algos "copo ipo"]
 #          [--seeds "0 1 2"] [--steps N] [--out runs/sweep] [--shard K/N] [--distributed]
 #          [--snapshot-every N] [--collect DEST]
 #   --snapshot-every  keep a copy of each run's checkpoint every N env steps (default 100000;
-#                  0: none) in RUN_DIR/snapshots/, which deploy/report.sh evaluates
-#   --collect     when a run finishes, leave what git keeps of it in DEST/RUN (deploy/collect_run.sh:
+#                  0: none) in RUN_DIR/snapshots/, which deploy/campaign/report.sh evaluates
+#   --collect     when a run finishes, leave what git keeps of it in DEST/RUN (deploy/campaign/collect_run.sh:
 #                  progress.csv, policy export, test evaluations under the three protocols)
 #   --distributed  train each run with deploy/train.sh (learner + 2 actors) instead of copo_train
 # Set COPO_BUILD_DIR to use another build (e.g. one configured with -DCOPO_NATIVE=ON).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 source "$ROOT/deploy/csv.sh"
-BUILD="${COPO_BUILD_DIR:-$ROOT/build}"
 SCENES="intersection roundabout" ALGOS="copo ipo" SEEDS="0" STEPS="" OUT="$ROOT/runs/sweep"
 SHARD="0/1" DISTRIBUTED=0 SNAPSHOT=100000 COLLECT=""
 while [ $# -gt 0 ]; do
@@ -67,7 +66,7 @@ for scene in $SCENES; do
       if [ -f "$dir/done" ]; then
         echo "sweep: $dir finished, skipped" >&2
         # A run that finished before its collection (a stop in between) is collected now.
-        [ -z "$COLLECT" ] || [ -f "$COLLECT/$(basename "$dir")/protocols.csv" ] || bash "$ROOT/deploy/collect_run.sh" "$dir" "$COLLECT"
+        [ -z "$COLLECT" ] || [ -f "$COLLECT/$(basename "$dir")/protocols.csv" ] || bash "$ROOT/deploy/campaign/collect_run.sh" "$dir" "$COLLECT"
         continue
       fi
       mkdir -p "$dir"
@@ -93,7 +92,7 @@ for scene in $SCENES; do
       last=$(csv_last "$dir/progress.csv" env_steps)
       budget="${STEPS:-$(sed -n 's/^max_env_steps: *\([0-9]*\).*/\1/p' "$cfg" | head -1)}"
       if [ -n "$budget" ] && [ "${last:-0}" -ge "$budget" ]; then date -u +%FT%TZ > "$dir/done"; else exit 130; fi
-      [ -z "$COLLECT" ] || bash "$ROOT/deploy/collect_run.sh" "$dir" "$COLLECT"
+      [ -z "$COLLECT" ] || bash "$ROOT/deploy/campaign/collect_run.sh" "$dir" "$COLLECT"
     done
   done
 done

@@ -18,6 +18,6 @@ while read -r scene algo seed; do
 done < "${GRID:?GRID}"
 echo "$finished of $total finished" >> "$summary"
 if [ -n "${COLLECT:-}" ] && ls "$COLLECT"/*/protocols.csv > /dev/null 2>&1; then
-  python3 "$ROOT/deploy/campaign_table.py" "$COLLECT" > "$COLLECT/tables.md"
+  python3 "$ROOT/deploy/campaign/campaign_table.py" "$COLLECT" > "$COLLECT/tables.md"
 fi
 cat "$summary"

@@ -10,7 +10,7 @@
 # Prints the job id. The learner's progress.csv and checkpoint are in the run directory, the
 # actors' logs in RUN_DIR/actors_NODE/, the job's log in RUN_DIR/job_ID.log.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 CONFIG="" NODES=2 PER_NODE=1 STEPS="" RUN_DIR="$ROOT/runs/slurm-distributed" INSECURE=0 SBATCH_ARGS=()
 while [ $# -gt 0 ]; do
   case "$1" in

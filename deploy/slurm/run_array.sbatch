@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One run of a grid per array task: line SLURM_ARRAY_TASK_ID + 1 of GRID ("scene algo seed"),
-# trained by deploy/sweep.sh into OUT (resumable: a requeued task continues from the run's
+# trained by deploy/campaign/sweep.sh into OUT (resumable: a requeued task continues from the run's
 # checkpoint). Before a time limit or on preemption Slurm signals the batch shell (--signal
 # below); it stops the run (copo_train writes its checkpoint on SIGTERM) and requeues the task.
 # Submitted by deploy/slurm/submit.sh, which sets GRID, OUT, STEPS, COLLECT and COPO_ROOT.
@@ -26,7 +26,7 @@ stop() {
   [ -n "${child:-}" ] && kill -TERM -- "-$child" 2> /dev/null || kill -TERM "$child" 2> /dev/null
 }
 trap stop USR1 TERM
-setsid bash "$ROOT/deploy/sweep.sh" "${args[@]}" &
+setsid bash "$ROOT/deploy/campaign/sweep.sh" "${args[@]}" &
 child=$!
 wait "$child"; rc=$?
 # wait returns early on a trapped signal: wait again for the run to write its checkpoint.

@@ -2,7 +2,7 @@
 # Submits a grid of training runs to Slurm as one job array (one run per task, resumable and
 # requeued on preemption or a time limit; deploy/slurm/run_array.sbatch) and a job that depends
 # on it and summarises the runs (collect.sbatch). The grid is the campaign's plan
-# (deploy/campaign.sh --list) or one given as deploy/sweep.sh takes it.
+# (deploy/campaign/campaign.sh --list) or one given as deploy/campaign/sweep.sh takes it.
 # Usage: deploy/slurm/submit.sh [--plan | --scenes "..." --algos "..." --seeds "..."]
 #          [--steps N] [--out DIR] [--collect DIR] [--snapshot-every N] [--max-parallel K]
 #          [-- SBATCH_OPTION ...]
@@ -12,7 +12,7 @@
 # Prints the array's and the collect job's ids. sacct -j ID (with accounting), or squeue, shows
 # the tasks; OUT/slurm/summary.txt lists which runs are finished.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"
 PLAN=0 SCENES="" ALGOS="" SEEDS="" STEPS="" OUT="$ROOT/runs/slurm" COLLECT="" SNAPSHOT="" MAXPAR=""
 SBATCH_ARGS=()
 while [ $# -gt 0 ]; do
@@ -37,7 +37,7 @@ OUT="$(cd "$OUT" && pwd)"
 [ -z "$COLLECT" ] || { mkdir -p "$COLLECT"; COLLECT="$(cd "$COLLECT" && pwd)"; }
 GRID="$OUT/slurm/grid.txt"
 if [ "$PLAN" -eq 1 ]; then
-  bash "$ROOT/deploy/campaign.sh" --list > "$GRID"
+  bash "$ROOT/deploy/campaign/campaign.sh" --list > "$GRID"
   [ -n "$STEPS" ] || STEPS=1000000
 else
   [ -n "$SCENES" ] && [ -n "$ALGOS" ] && [ -n "$SEEDS" ] \

@@ -39,7 +39,7 @@ for name in "${POLICIES[@]}"; do
   esac
   ours="$algo"
   [ "$algo" = ippo ] && ours=ipo
-  python3 "$ROOT/deploy/import_authors_policy.py" "$NPZ/$name.npz" "$tmp/$name.txt" > /dev/null
+  python3 "$ROOT/deploy/campaign/import_authors_policy.py" "$NPZ/$name.npz" "$tmp/$name.txt" > /dev/null
   cat > "$tmp/$name.pbtxt" <<CFG
 preset: "authors-code"
 scene { name: "$scene" metadrive_ego_obs: true delay_done: 25 }

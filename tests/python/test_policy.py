@@ -8,7 +8,7 @@ import pytest
 import copo_sdp
 
 # Two of the exports main keeps (one per scene x algorithm; the others are on the branch
-# `results`: deploy/fetch_exports.sh).
+# `results`: deploy/campaign/fetch_exports.sh).
 EXPORT = "docs/results/campaign/parking_lot_ipo_s0/policy.bin"
 LCF_EXPORT = "docs/results/campaign/roundabout_copo_s1/policy.bin"
 
@@ -16,7 +16,7 @@ LCF_EXPORT = "docs/results/campaign/roundabout_copo_s1/policy.bin"
 def export(root, path):
     """The export's path, or a skip that says how to get it back."""
     if not (root / path).is_file():
-        pytest.skip(f"{path} is not in this working tree: deploy/fetch_exports.sh {path}")
+        pytest.skip(f"{path} is not in this working tree: deploy/campaign/fetch_exports.sh {path}")
     return root / path
 
 

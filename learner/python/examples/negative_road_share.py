@@ -13,7 +13,7 @@ reward that they carry.
     PYTHONPATH=build/python /usr/bin/python3 learner/python/examples/negative_road_share.py \\
         docs/results/campaign/intersection_*_s0/policy.bin --episodes 5
 
-(most of those exports are on the branch `results`: deploy/fetch_exports.sh puts them back first).
+(most of those exports are on the branch `results`: deploy/campaign/fetch_exports.sh puts them back first).
 """
 import argparse
 import os
