@@ -9,10 +9,11 @@ void add_export_options(CLI::App& app, ExportOptions& o) {
   app.add_option("--out", o.out, "the export to write (with --checkpoint)");
   app.add_option("--run-dir", o.run_dir, "export a run directory's checkpoint and snapshots")
       ->excludes(c);
-  auto* w = app.add_option("--import-weights", o.weights,
-                           "a weights file (deploy/campaign/import_authors_policy.py) to export with "
-                           "--config, --out and the LCF")
-                ->excludes(c);
+  auto* w =
+      app.add_option("--import-weights", o.weights,
+                     "a weights file (deploy/campaign/import_authors_policy.py) to export with "
+                     "--config, --out and the LCF")
+          ->excludes(c);
   app.add_option("--config", o.config, "with --import-weights: the experiment config it runs under")
       ->needs(w);
   app.add_option("--lcf-mean", o.lcf_mean, "with --import-weights: the LCF mean (u, degrees / 90)")

@@ -1,7 +1,7 @@
 #pragma once
 // Policies trained elsewhere as policy exports: a network's layer sizes and parameters from a
-// plain text file (deploy/campaign/import_authors_policy.py writes one from the authors' released .npz
-// checkpoints), with an experiment config and an LCF distribution, so that copo_eval and
+// plain text file (deploy/campaign/import_authors_policy.py writes one from the authors' released
+// .npz checkpoints), with an experiment config and an LCF distribution, so that copo_eval and
 // copo_render run them in our scenes like any trained population.
 #include <string>
 #include <vector>
