@@ -18,11 +18,13 @@ void NetworkBackend::load_values(int, int) {
 }
 
 void NetworkBackend::retain(PolicyNet net, const Mat<float>& x) {
-  retained_x_[net == PolicyNet::kOld] = x;
+  retained_x_[net == PolicyNet::kOld] = &x;
 }
 void NetworkBackend::retained_gradient(PolicyNet net, const int* cols, int count,
                                        const OutputGradient& loss) {
-  const Mat<float>& x = retained_x_[net == PolicyNet::kOld];
+  const Mat<float>* kept = retained_x_[net == PolicyNet::kOld];
+  if (!kept) throw std::logic_error(describe() + ": retained_gradient before retain");
+  const Mat<float>& x = *kept;
   Mat<float>& g = gathered_x_[net == PolicyNet::kOld];
   g.resize(x.rows(), count);
   for (int j = 0; j < count; ++j) g.col(j) = x.col(cols[j]);

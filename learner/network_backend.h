@@ -55,13 +55,15 @@ class NetworkBackend {
   // change): retain(net, x) keeps what they need, and retained_gradient(net, cols, count, loss) is
   // then gradient() over columns cols[0..count) of x (loss's begin is 0). The reference gathers
   // the columns and runs gradient(); oneDNN keeps every layer's activations, so that no forward
-  // pass is repeated. Valid until the next retain() of the net or a load() of it.
+  // pass is repeated. Valid until the next retain() of the net or a load() of it; x must outlive
+  // the gradients (the reference reads it in place).
   virtual void retain(PolicyNet net, const Mat<float>& x);
   virtual void retained_gradient(PolicyNet net, const int* cols, int count,
                                  const OutputGradient& loss);
 
  private:
-  Mat<float> retained_x_[2], gathered_x_[2];  // the reference's retain(): per policy net
+  const Mat<float>* retained_x_[2] = {nullptr, nullptr};  // the reference's retain(): per net
+  Mat<float> gathered_x_[2];
 };
 
 // config.matmul "eigen": the reference; "onednn": precision from config.precision.
